@@ -85,7 +85,8 @@ def test_foreign_object_with_attributes_is_serialised_like_the_dataclass():
     duck.header, duck.height, duck.width, duck.encoding = hdr, 1, 2, "mono8"
     duck.is_bigendian, duck.step, duck.data = 0, 2, bytes([3, 4])
     img = ts.msg_class("sensor_msgs/msg/Image")(
-        header=hdr, height=1, width=2, encoding="mono8", is_bigendian=0, step=2, data=np.array([3, 4], np.uint8)
+        header=hdr, height=1, width=2, encoding="mono8", is_bigendian=0, step=2,
+        data=np.array([3, 4], np.uint8),
     )
     assert ts.serialize(duck, "sensor_msgs/msg/Image") == ts.serialize(img, "sensor_msgs/msg/Image")
 
