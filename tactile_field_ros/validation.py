@@ -1,0 +1,83 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Input checks shared by the core types.
+
+Every core type validates itself on construction so that a bad message is refused where it enters,
+with an error that names the field and the problem, instead of failing deep inside a planner.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+
+class ValidationError(ValueError):
+    """Data that a core type refuses: the message names the field and what is wrong with it."""
+
+
+def as_array(
+    value: object,
+    field: str,
+    *,
+    shape: Sequence[int | None] | None = None,
+    ndim: int | None = None,
+    dtype: np.dtype | type | None = None,
+) -> np.ndarray:
+    """Convert to an ndarray and check its shape (``None`` entries match any size) and rank."""
+    try:
+        arr = np.asarray(value) if dtype is None else np.asarray(value, dtype=dtype)
+    except (TypeError, ValueError) as exc:
+        raise ValidationError(f"{field}: cannot convert to an array of {dtype}: {exc}") from exc
+    if ndim is not None and arr.ndim != ndim:
+        raise ValidationError(f"{field}: expected a {ndim}-D array, got shape {arr.shape}")
+    if shape is not None:
+        if arr.ndim != len(shape) or any(want is not None and got != want for got, want in zip(arr.shape, shape)):
+            want_txt = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ")"
+            raise ValidationError(f"{field}: expected shape {want_txt}, got {arr.shape}")
+    return arr
+
+
+def as_finite_array(
+    value: object,
+    field: str,
+    *,
+    shape: Sequence[int | None] | None = None,
+    ndim: int | None = None,
+    dtype: np.dtype | type = np.float64,
+) -> np.ndarray:
+    """Like :func:`as_array` for floating data, and refuse NaN or infinite entries."""
+    arr = as_array(value, field, shape=shape, ndim=ndim, dtype=dtype)
+    if not np.all(np.isfinite(arr)):
+        bad = int(np.count_nonzero(~np.isfinite(arr)))
+        raise ValidationError(f"{field}: {bad} non-finite value(s) (NaN or inf)")
+    return arr
+
+
+def check_stamp(value: object, field: str = "stamp") -> int:
+    """Return a stamp as a Python int of nanoseconds, refusing floats, negatives and non-integers.
+
+    Floats are refused because a float of seconds silently loses nanoseconds past 2^53 ns (~104 days).
+    """
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise ValidationError(f"{field}: expected integer nanoseconds, got {type(value).__name__} {value!r}")
+    stamp = int(value)
+    if stamp < 0:
+        raise ValidationError(f"{field}: must be >= 0 ns, got {stamp}")
+    return stamp
+
+
+def check_frame_id(value: object, field: str = "frame_id") -> str:
+    """Frames are non-empty strings without whitespace (tf2 refuses those too)."""
+    if not isinstance(value, str) or not value or any(c.isspace() for c in value):
+        raise ValidationError(f"{field}: expected a non-empty frame name without spaces, got {value!r}")
+    return value
+
+
+def check_range(value: np.ndarray, field: str, low: float, high: float) -> None:
+    """Refuse values outside the closed interval [low, high]."""
+    if value.size and (float(value.min()) < low or float(value.max()) > high):
+        raise ValidationError(
+            f"{field}: values must lie in [{low}, {high}], got [{float(value.min()):.6g}, {float(value.max()):.6g}]"
+        )
