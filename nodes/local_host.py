@@ -1,0 +1,282 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""The local host: runs a set of components in one process, time-ordered and deterministic.
+
+It stands in for the ROS graph on machines without ROS (DESIGN §1, §3). Messages from sources (an
+MCAP replay, the synthetic world) and from the components themselves are delivered in timestamp
+order through one priority queue, so a run is reproducible bit for bit. In-process messages stay
+core objects (no copies); raw CDR from recordings is decoded once per message through
+``msg_adapters``; with ``strict_cdr=True`` every in-process message also takes the CDR round trip a
+real middleware would impose, which the tests use to show both paths agree.
+
+A handler that raises on bad input has that message dropped, counted and logged in one line, and the
+host keeps going. ``close()`` (also on errors and Ctrl-C, via the context manager) shuts the
+components down and flushes every sink.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import logging
+from collections import Counter
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+from msg_adapters import registry
+from nodes.component import Component, In
+
+log = logging.getLogger("tactile_field_ros.local_host")
+
+
+@dataclass(frozen=True)
+class RawMessage:
+    """A serialized message as read from a recording: CDR bytes with their ROS type name."""
+
+    typename: str
+    data: bytes
+
+
+class Sink(Protocol):
+    """Something that consumes messages (e.g. the MCAP recorder)."""
+
+    def wants(self, topic: str) -> bool:
+        """Whether this sink takes messages on ``topic``."""
+
+    def write(self, topic: str, typename: str, stamp_ns: int, payload: Any) -> None:
+        """Consume one message: ``payload`` is a core object or a :class:`RawMessage`."""
+
+    def close(self) -> None:
+        """Flush and release resources."""
+
+
+@dataclass
+class HostStats:
+    """What a run did: messages delivered and dropped, by topic and by (node, topic, reason)."""
+
+    delivered: Counter = field(default_factory=Counter)
+    published: Counter = field(default_factory=Counter)
+    dropped: Counter = field(default_factory=Counter)
+    timer_calls: Counter = field(default_factory=Counter)
+
+    @property
+    def dropped_total(self) -> int:
+        """All dropped messages."""
+        return sum(self.dropped.values())
+
+
+def message_stamp(msg: Any) -> int | None:
+    """The stamp a core message carries, if any (PlannedPath carries one per waypoint)."""
+    stamp = getattr(msg, "stamp", None)
+    if stamp is None and getattr(msg, "stamps", None) is not None and len(msg.stamps):
+        stamp = int(msg.stamps[0])
+    return None if stamp is None else int(stamp)
+
+
+@dataclass
+class _Subscription:
+    component: Component
+    port: In
+    handler: Callable[[Any], None]
+
+
+class LocalHost:
+    """Runs components in one process; see the module docstring."""
+
+    def __init__(
+        self,
+        components: Iterable[Component],
+        *,
+        remap: dict[str, str] | None = None,
+        strict_cdr: bool = False,
+    ) -> None:
+        self.components = list(components)
+        self.remap = dict(remap or {})
+        self.strict_cdr = strict_cdr
+        self.stats = HostStats()
+        self.now_ns = 0
+        self._queue: list[tuple[int, int, str, str, Any, Any]] = []
+        self._seq = itertools.count()
+        self._sources: list[Iterator[tuple[str, int, Any]]] = []
+        self._sinks: list[Sink] = []
+        self._subs: dict[str, list[_Subscription]] = {}
+        self._topic_types: dict[str, str] = {}
+        self._closed = False
+        self._started = False
+        names = [c.name for c in self.components]
+        if len(set(names)) != len(names):
+            raise ValueError(f"local host: node names must be unique, got {names}")
+        for comp in self.components:
+            self._wire(comp)
+
+    # -- wiring ------------------------------------------------------------------------------
+
+    def topic(self, name: str) -> str:
+        """The topic a port name resolves to after remapping."""
+        return self.remap.get(name, name)
+
+    def _wire(self, comp: Component) -> None:
+        for attr, port in comp.inputs().items():
+            topic = self.topic(port.topic)
+            self._subs.setdefault(topic, []).append(_Subscription(comp, port, comp.handler(attr)))
+            self._topic_types.setdefault(topic, port.ros_type or registry.default_ros_type(port.msg_type))
+        for attr, port in comp.outputs().items():
+            topic = self.topic(port.topic)
+            typename = port.ros_type or registry.default_ros_type(port.msg_type)
+            self._topic_types[topic] = typename
+            comp.connect(attr, self._publisher(comp, topic, typename))
+
+    def _publisher(self, comp: Component, topic: str, typename: str) -> Callable[[Any], None]:
+        def publish(msg: Any) -> None:
+            stamp = message_stamp(msg)
+            # A message stamped in the past is delivered now: time never runs backwards in the queue.
+            when = self.now_ns if stamp is None else max(stamp, self.now_ns)
+            self.stats.published[topic] += 1
+            self._push(when, topic, typename, msg, origin=comp.name)
+
+        return publish
+
+    def add_source(self, messages: Iterable[tuple[str, int, Any]]) -> None:
+        """Add a time-ordered stream of ``(topic, stamp_ns, payload)``; payload is core or RawMessage."""
+        it = iter(messages)
+        self._sources.append(it)
+        self._pull(it)
+
+    def add_sink(self, sink: Sink) -> None:
+        """Add a consumer that sees every message on the topics it wants."""
+        self._sinks.append(sink)
+
+    def topic_types(self) -> dict[str, str]:
+        """ROS type of each topic known so far (from ports and sources)."""
+        return dict(self._topic_types)
+
+    # -- the queue ---------------------------------------------------------------------------
+
+    def _push(self, when: int, topic: str, typename: str, payload: Any, origin: Any) -> None:
+        heapq.heappush(self._queue, (when, next(self._seq), topic, typename, payload, origin))
+
+    def _pull(self, source: Iterator[tuple[str, int, Any]]) -> None:
+        try:
+            topic, stamp, payload = next(source)
+        except StopIteration:
+            return
+        topic = self.topic(topic)
+        if isinstance(payload, RawMessage):
+            typename = payload.typename
+        else:
+            typename = self._topic_types.get(topic) or registry.default_ros_type(type(payload))
+        self._topic_types.setdefault(topic, typename)
+        self._push(int(stamp), topic, typename, payload, origin=source)
+
+    def _schedule_timers(self, start_ns: int) -> None:
+        for comp in self.components:
+            if comp.timer_period_s:
+                self._push(start_ns, "", "", None, origin=("timer", comp))
+
+    # -- running -----------------------------------------------------------------------------
+
+    def start(self) -> None:
+        """Call every component's ``on_start`` (once)."""
+        if not self._started:
+            self._started = True
+            for comp in self.components:
+                comp.on_start()
+
+    def run(self, *, until_ns: int | None = None, progress: Callable[[int], None] | None = None) -> HostStats:
+        """Deliver queued messages in time order until the queue (and every source) is drained.
+
+        Timers only fire while there is other traffic (or up to ``until_ns``), so a run ends.
+        """
+        self.start()
+        timers_scheduled = False
+        while self._queue:
+            when, _, topic, typename, payload, origin = heapq.heappop(self._queue)
+            if until_ns is not None and when > until_ns:
+                heapq.heappush(self._queue, (when, next(self._seq), topic, typename, payload, origin))
+                break
+            self.now_ns = max(self.now_ns, when)
+            if not timers_scheduled:
+                self._schedule_timers(when)
+                timers_scheduled = True
+            if isinstance(origin, tuple) and origin and origin[0] == "timer":
+                self._fire_timer(origin[1], until_ns)
+                continue
+            if isinstance(origin, Iterator):
+                self._pull(origin)
+            self._deliver(topic, typename, when, payload)
+            if progress is not None:
+                progress(1)
+        return self.stats
+
+    def _fire_timer(self, comp: Component, until_ns: int | None) -> None:
+        self.stats.timer_calls[comp.name] += 1
+        try:
+            comp.on_timer(self.now_ns)
+        except Exception as exc:  # noqa: BLE001 - a failing timer must not stop the graph
+            self.stats.dropped[(comp.name, "<timer>", type(exc).__name__)] += 1
+            log.warning("%s: timer failed at %d ns: %s: %s", comp.name, self.now_ns, type(exc).__name__, exc)
+        period = int(round(comp.timer_period_s * 1e9))
+        more_traffic = any(not (isinstance(o, tuple) and o and o[0] == "timer") for *_, o in self._queue)
+        if more_traffic or (until_ns is not None and self.now_ns + period <= until_ns):
+            self._push(self.now_ns + period, "", "", None, origin=("timer", comp))
+
+    def _deliver(self, topic: str, typename: str, stamp: int, payload: Any) -> None:
+        for sink in self._sinks:
+            if sink.wants(topic):
+                sink.write(topic, typename, stamp, payload)
+        subs = self._subs.get(topic, ())
+        decoded: dict[type, Any] = {}
+        for sub in subs:
+            try:
+                msg = self._as_core(payload, typename, sub.port.msg_type, decoded)
+                sub.handler(msg)
+            except Exception as exc:  # noqa: BLE001 - bad input is dropped, counted and logged
+                self.stats.dropped[(sub.component.name, topic, type(exc).__name__)] += 1
+                log.warning("%s: dropped message on %s at %d ns: %s: %s",
+                            sub.component.name, topic, stamp, type(exc).__name__, exc)
+                continue
+            self.stats.delivered[topic] += 1
+
+    def _as_core(self, payload: Any, typename: str, core_type: type, cache: dict[type, Any]) -> Any:
+        if core_type in cache:
+            return cache[core_type]
+        if isinstance(payload, RawMessage):
+            msg = registry.decode(payload.data, payload.typename, core_type)
+        elif self.strict_cdr:
+            msg = registry.decode(registry.encode(payload, typename), typename, core_type)
+        else:
+            msg = payload
+        if not isinstance(msg, core_type):
+            raise TypeError(f"expected {core_type.__name__}, got {type(msg).__name__}")
+        cache[core_type] = msg
+        return msg
+
+    # -- shutdown ----------------------------------------------------------------------------
+
+    def close(self) -> None:
+        """Shut components down and flush every sink (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        errors: list[str] = []
+        for comp in self.components:
+            try:
+                comp.on_shutdown()
+            except Exception as exc:  # noqa: BLE001 - keep shutting the rest down
+                errors.append(f"{comp.name}: {exc}")
+        # Messages published during shutdown (e.g. a final field) still reach the sinks.
+        self.run()
+        for sink in self._sinks:
+            try:
+                sink.close()
+            except Exception as exc:  # noqa: BLE001
+                errors.append(f"sink {sink!r}: {exc}")
+        if errors:
+            raise RuntimeError("local host shutdown had errors: " + "; ".join(errors))
+
+    def __enter__(self) -> LocalHost:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

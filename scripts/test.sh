@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+# Quick start, command 2: set up (with test tools) and run the whole test suite. Extra args go to pytest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup_env.sh --dev
+exec .venv/bin/python -m pytest "$@"

@@ -1,0 +1,42 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""ament_python build of tactile_field_ros: node executables go to lib/<pkg>, launch and params to share/<pkg>."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "tactile_field_ros"
+
+#: Node executables (``ros2 run tactile_field_ros <name>``) and the command-line tool.
+CONSOLE_SCRIPTS = [
+    "camera = nodes.camera:main",
+    "gelsight = nodes.gelsight:main",
+    "mocap_relay = nodes.mocap_relay:main",
+    "tactile_fusion = nodes.tactile_fusion:main",
+    "field_predictor = nodes.field_predictor:main",
+    "planner = nodes.planner:main",
+    "recorder = nodes.recorder:main",
+    "tactile-field = nodes.cli:main",
+]
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test", "test.*", "bench", "bench.*"]),
+    package_data={"tactile_field_ros.model": ["weights/*.safetensors", "weights/*.json", "configs/*.yaml"]},
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+        ("share/" + PACKAGE + "/launch", glob("launch/*launch.py")),
+        ("share/" + PACKAGE + "/params", glob("params/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="tactile_field_ros maintainers",
+    maintainer_email="maintainers@tactile-field-ros.invalid",
+    description="Neural tactile fields for ROS 2: capture, fusion, monocular prediction and planning.",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={"console_scripts": CONSOLE_SCRIPTS},
+)
