@@ -37,6 +37,5 @@ setup(
     maintainer_email="maintainers@tactile-field-ros.invalid",
     description="Neural tactile fields for ROS 2: capture, fusion, monocular prediction and planning.",
     license="Apache-2.0",
-    tests_require=["pytest"],
     entry_points={"console_scripts": CONSOLE_SCRIPTS},
 )
