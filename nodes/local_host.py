@@ -102,6 +102,7 @@ class LocalHost:
         self._sinks: list[Sink] = []
         self._subs: dict[str, list[_Subscription]] = {}
         self._topic_types: dict[str, str] = {}
+        self._topic_qos: dict[str, str] = {}
         self._closed = False
         self._started = False
         names = [c.name for c in self.components]
@@ -121,10 +122,12 @@ class LocalHost:
             topic = self.topic(port.topic)
             self._subs.setdefault(topic, []).append(_Subscription(comp, port, comp.handler(attr)))
             self._topic_types.setdefault(topic, port.ros_type or registry.default_ros_type(port.msg_type))
+            self._topic_qos.setdefault(topic, port.qos)
         for attr, port in comp.outputs().items():
             topic = self.topic(port.topic)
             typename = port.ros_type or registry.default_ros_type(port.msg_type)
             self._topic_types[topic] = typename
+            self._topic_qos[topic] = port.qos
             comp.connect(attr, self._publisher(comp, topic, typename))
 
     def _publisher(self, comp: Component, topic: str, typename: str) -> Callable[[Any], None]:
@@ -150,6 +153,10 @@ class LocalHost:
     def topic_types(self) -> dict[str, str]:
         """ROS type of each topic known so far (from ports and sources)."""
         return dict(self._topic_types)
+
+    def topic_qos(self, topic: str, default: str = "reliable") -> str:
+        """QoS class of a topic as its publishing (or subscribing) port declares it."""
+        return self._topic_qos.get(topic, default)
 
     # -- the queue ---------------------------------------------------------------------------
 
