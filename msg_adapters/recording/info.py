@@ -39,13 +39,12 @@ def bag_info(rec: McapRecording) -> BagInfo:
     all_topics = rec.topics()
     topics = [t for t in all_topics if not t.name.endswith(_SERVICE_SUFFIX)]
     services = [t for t in all_topics if t.name.endswith(_SERVICE_SUFFIX)]
-    names = {t.name for t in topics}
-    times = [e[0] for f in rec.files for e in f.entries if f.channels.get(e[3]) and f.channels[e[3]].topic in names]
-    start = min(times) if times else None
-    end = max(times) if times else None
+    # As rosbag2: start/end/duration span every message (service events too), Messages counts topics.
+    span = rec.time_range()
+    start, end = span if span else (None, None)
     return BagInfo(
         files=[f.path.name for f in rec.files], size_bytes=sum(f.path.stat().st_size for f in rec.files),
-        storage_id="mcap", duration_ns=(end - start) if times else 0, start_ns=start, end_ns=end,
+        storage_id="mcap", duration_ns=(end - start) if span else 0, start_ns=start, end_ns=end,
         message_count=sum(t.count for t in topics), topics=topics, services=services,
         complete=rec.complete, problems=rec.problems(),
     )

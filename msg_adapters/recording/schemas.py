@@ -84,10 +84,13 @@ def _type_refs(spec: Any) -> list[str]:
 @lru_cache(maxsize=256)
 def _decoder(name: str, encoding: str, text: str) -> tuple[Typestore, str]:
     typename = ts.normalize_typename(name) if name.count("/") == 1 else name
-    if encoding in ("", "unknown") or not text.strip():
+    if encoding in ("", "unknown") or (not text.strip() and ts.has_type(typename)):
         if ts.has_type(typename):
             return ts.TYPESTORE, ts.normalize_typename(typename)
         raise UnsupportedSchemaError(f"schema {name!r}: no definition in the file and not a Jazzy type")
+    if encoding == "ros2msg" and not text.strip():
+        # An empty .msg (e.g. test_msgs/Empty) is a valid definition: a struct with no fields.
+        return _private_store({typename: ([], [])}), typename
     if encoding != "ros2msg":
         raise UnsupportedSchemaError(f"schema {name!r}: schema encoding {encoding!r} is not supported (ros2msg only)")
     try:
