@@ -1,0 +1,89 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""A bounded pose buffer that answers "where was the sensor at time t?" the way tf2 does.
+
+Mocap (fast) poses are buffered; each GelSight (slow) frame asks for the pose at its own stamp, which
+is interpolated between the two neighbouring samples (linear position, slerp rotation). No
+extrapolation: a stamp outside the buffered span gets no pose. A frame is also refused when its
+neighbours are further apart than ``max_gap_ns`` (a dropout: interpolating across it would invent a
+path) or when either neighbour had lost tracking. ``clock_offset_ns`` is added to each query stamp
+to bring it onto the mocap clock (mocap_time = sensor_stamp + offset), for a camera whose stamps lag.
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass
+
+from tactile_field_ros.geometry import Pose, interpolate_pose
+from tactile_field_ros.types import PoseSample
+from tactile_field_ros.validation import ValidationError, check_stamp
+
+
+@dataclass(frozen=True)
+class PoseBufferParams:
+    """``max_gap_ns``: largest neighbour spacing interpolated across; ``max_length``: samples kept."""
+
+    max_gap_ns: int = 50_000_000
+    clock_offset_ns: int = 0
+    max_length: int = 10_000
+
+    def __post_init__(self) -> None:
+        for name in ("max_gap_ns", "clock_offset_ns", "max_length"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ValidationError(f"PoseBufferParams.{name}: expected an integer, got {value!r}")
+        if self.max_gap_ns <= 0:
+            raise ValidationError(f"PoseBufferParams.max_gap_ns: must be > 0, got {self.max_gap_ns}")
+        if self.max_length < 2:
+            raise ValidationError(f"PoseBufferParams.max_length: must be >= 2, got {self.max_length}")
+
+
+class PoseBuffer:
+    """Time-ordered pose samples of one rigid body, oldest dropped past ``max_length``."""
+
+    def __init__(self, params: PoseBufferParams | None = None, **kwargs: int) -> None:
+        self.params = params if params is not None else PoseBufferParams(**kwargs)
+        self._stamps: list[int] = []
+        self._samples: list[PoseSample] = []
+        self.rejected: dict[str, int] = {"outside": 0, "gap": 0, "tracking_lost": 0}
+
+    def __len__(self) -> int:
+        return len(self._stamps)
+
+    def insert(self, sample: PoseSample) -> None:
+        """Add a sample (any order; a sample with an already buffered stamp replaces it)."""
+        if not isinstance(sample, PoseSample):
+            raise ValidationError(f"sample: expected a PoseSample, got {type(sample).__name__}")
+        i = bisect.bisect_left(self._stamps, sample.stamp)
+        if i < len(self._stamps) and self._stamps[i] == sample.stamp:
+            self._samples[i] = sample
+            return
+        self._stamps.insert(i, sample.stamp)
+        self._samples.insert(i, sample)
+        if len(self._stamps) > self.params.max_length:
+            drop = len(self._stamps) - self.params.max_length
+            del self._stamps[:drop], self._samples[:drop]
+
+    def at(self, stamp: int) -> Pose | None:
+        """The pose at a sensor stamp (integer ns), or None when it cannot be trusted (see module doc)."""
+        t = check_stamp(stamp, "stamp") + self.params.clock_offset_ns
+        i = bisect.bisect_left(self._stamps, t)
+        if i < len(self._stamps) and self._stamps[i] == t:
+            sample = self._samples[i]
+            if not sample.tracking_valid:
+                self.rejected["tracking_lost"] += 1
+                return None
+            return sample.pose
+        if i == 0 or i == len(self._stamps):
+            self.rejected["outside"] += 1
+            return None
+        before, after = self._samples[i - 1], self._samples[i]
+        if after.stamp - before.stamp > self.params.max_gap_ns:
+            self.rejected["gap"] += 1
+            return None
+        if not (before.tracking_valid and after.tracking_valid):
+            self.rejected["tracking_lost"] += 1
+            return None
+        alpha = (t - before.stamp) / (after.stamp - before.stamp)
+        return interpolate_pose(before.pose, after.pose, alpha)
