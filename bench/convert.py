@@ -4,7 +4,7 @@
 
 The reference, measured in the same run, is one numpy copy of the same number of bytes (the least
 any converter that hands over its own buffer must do); the ratio says how far above a memcpy we are.
-Run: python bench/bench_convert.py
+Run: python bench/convert.py
 """
 
 from __future__ import annotations
