@@ -29,7 +29,7 @@ def _image(i: int) -> object:
                  height=6, width=8, encoding="rgb8", is_bigendian=0, step=24, data=data)
 
 
-@pytest.fixture(scope="module", params=["lz4", "zstd", "none"])
+@pytest.fixture(scope="module", params=["auto", "lz4", "zstd", "none"])
 def bag(request, tmp_path_factory):
     path = tmp_path_factory.mktemp("rec") / f"run_{request.param}.mcap"
     with McapRecorder(path, chunk_size=2048, compression=request.param,
@@ -123,3 +123,20 @@ def test_bad_arguments_name_the_field(tmp_path):
             rec.add_topic("/x", "nope_msgs/msg/Nope")
     with pytest.raises(FileExistsError, match="exists"):
         McapRecorder(tmp_path / "b.mcap")
+
+
+def test_auto_compression_compresses_only_when_it_pays(tmp_path):
+    rng = np.random.default_rng(0)
+    path = tmp_path / "auto.mcap"
+    with McapRecorder(path, chunk_size=64 * 1024) as rec:  # default compression='auto'
+        rec.add_topic("/noise", "std_msgs/msg/String")
+        for i in range(40):  # incompressible payload first, then highly compressible
+            rec.write("/noise", i, b"\x00\x01\x00\x00" + rng.bytes(20_000))
+        for i in range(40, 400):
+            rec.write("/noise", i, b"\x00\x01\x00\x00" + bytes(20_000))
+    with path.open("rb") as f:
+        chunks = make_reader(f).get_summary().chunk_indexes
+    kinds = [c.compression for c in chunks]
+    assert kinds[:2] == ["", ""]  # the lz4 probe did not pay on noise: stored plainly
+    assert kinds[-1] == "lz4" and kinds.count("lz4") > len(kinds) // 2  # re-probed and back on lz4
+    assert [m.log_time_ns for m in open_recording(path).messages()] == list(range(400))

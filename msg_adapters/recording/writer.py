@@ -42,7 +42,9 @@ from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, TopicReco
 from .lexer import MAGIC
 from .qos import dump_qos_profiles, resolve_qos
 
-COMPRESSIONS = ("zstd", "lz4", "none")
+COMPRESSIONS = ("auto", "zstd", "lz4", "none")
+_AUTO_PROBE_EVERY = 8  # chunks between lz4 probes in 'auto' mode
+_AUTO_MIN_GAIN = 0.9  # keep compressing only if a probe shrinks the chunk below 90 %
 OBJECT_METADATA_NAME = "tactile_field_ros"
 LIBRARY = "tactile_field_ros msg_adapters.recording (mcap python records)"
 
@@ -63,14 +65,16 @@ class _Topic:
 class McapRecorder:
     """Write one ``.mcap`` recording; use as a context manager so it is always closed.
 
-    ``chunk_size`` bounds what a crash can lose (the open chunk). ``compression='lz4'``
-    is the default because it keeps image streams fast; ``zstd`` compresses harder at
-    a CPU cost, ``none`` is fastest. ``metadata`` (str -> str) is stored at once in a
-    ``tactile_field_ros`` metadata record and as rosbag2 ``custom_data`` at close.
+    ``chunk_size`` bounds what a crash can lose (the open chunk). ``compression='auto'``
+    (default) uses lz4 while it pays and stores chunks uncompressed when it does not
+    (noisy camera images barely compress, and lz4 would halve the write rate); it
+    re-probes every few chunks. ``zstd`` compresses harder at a CPU cost, ``none`` is
+    fastest. ``metadata`` (str -> str) is stored at once in a ``tactile_field_ros``
+    metadata record and as rosbag2 ``custom_data`` at close.
     """
 
     def __init__(self, path: str | os.PathLike[str], *, chunk_size: int = 4 * 1024 * 1024,
-                 compression: str = "lz4", metadata: dict[str, str] | None = None,
+                 compression: str = "auto", metadata: dict[str, str] | None = None,
                  chunk_crc: bool = False, zstd_level: int = 1, overwrite: bool = False) -> None:
         if compression not in COMPRESSIONS:
             raise ValueError(f"compression: {compression!r} is not one of {COMPRESSIONS}")
@@ -81,7 +85,9 @@ class McapRecorder:
             raise FileExistsError(f"path: {self.path} exists (pass overwrite=True to replace it)")
         self._metadata = _check_metadata("metadata", metadata or {})
         self._compression = compression
-        self._compress = _compressor(compression, zstd_level)
+        self._compress = _compressor("lz4" if compression == "auto" else compression, zstd_level)
+        self._auto_use_lz4 = True
+        self._auto_countdown = 0
         self._chunk_size = chunk_size
         self._chunk_crc = chunk_crc
         self._file = open(self.path, "wb", buffering=0)  # noqa: SIM115 - closed in close()
@@ -251,6 +257,27 @@ class McapRecorder:
             view = view[n:]
         self._offset += len(data)
 
+    def _writev(self, pieces: list) -> None:
+        """Gather-write (one syscall per 512 pieces) so big payloads are never copied."""
+        fd = self._file.fileno()
+        for i in range(0, len(pieces), 512):
+            group = pieces[i:i + 512]
+            want = sum(len(p) for p in group)
+            done = os.writev(fd, group)
+            if done < want:  # short write (rare on regular files): finish the rest plainly
+                self._file.write(b"".join(bytes(p) for p in group)[done:])
+            self._offset += want
+
+    def _chunk_mode(self) -> str:
+        if self._compression != "auto":
+            return self._compression
+        if not self._auto_use_lz4:
+            self._auto_countdown -= 1
+            if self._auto_countdown > 0:
+                return "none"
+            self._auto_countdown = _AUTO_PROBE_EVERY
+        return "lz4"
+
     def _write_record(self, record: McapRecord) -> int:
         builder = RecordBuilder()
         record.write(builder)
@@ -269,15 +296,30 @@ class McapRecorder:
     def _finish_chunk(self) -> None:
         if self._chunk_count == 0:
             return
-        raw = b"".join(self._pieces)
-        data = self._compress(raw)
-        crc = zlib.crc32(raw) if self._chunk_crc else 0
-        comp = b"" if self._compression == "none" else self._compression.encode()
-        body_len = 8 + 8 + 8 + 4 + 4 + len(comp) + 8 + len(data)
-        head = _CHUNK_HEAD.pack(Opcode.CHUNK, body_len, self._chunk_start, self._chunk_end, len(raw), crc)
+        raw_len = self._chunk_len
+        mode = self._chunk_mode()
+        if mode == "none" and not self._chunk_crc:
+            raw, data, crc = None, None, 0  # written straight from the message pieces (no copy)
+        else:
+            raw = b"".join(self._pieces)
+            data = raw if mode == "none" else self._compress(raw)
+            if self._compression == "auto" and mode == "lz4":
+                self._auto_use_lz4 = len(data) <= _AUTO_MIN_GAIN * raw_len
+                if not self._auto_use_lz4:
+                    data, mode = raw, "none"
+                    self._auto_countdown = _AUTO_PROBE_EVERY
+            crc = zlib.crc32(raw) if self._chunk_crc else 0
+        comp = b"" if mode == "none" else mode.encode()
+        data_len = raw_len if data is None else len(data)
+        body_len = 8 + 8 + 8 + 4 + 4 + len(comp) + 8 + data_len
+        head = _CHUNK_HEAD.pack(Opcode.CHUNK, body_len, self._chunk_start, self._chunk_end, raw_len, crc)
         chunk_offset = self._offset
-        self._write(head + struct.pack("<I", len(comp)) + comp + struct.pack("<Q", len(data)))
-        self._write(data)
+        head += struct.pack("<I", len(comp)) + comp + struct.pack("<Q", data_len)
+        if data is None:
+            self._writev([head, *self._pieces])
+        else:
+            self._write(head)
+            self._write(data)
         chunk_length = self._offset - chunk_offset
         builder = RecordBuilder()
         offsets = {}
@@ -289,8 +331,8 @@ class McapRecorder:
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=self._chunk_start, message_end_time=self._chunk_end,
             chunk_start_offset=chunk_offset, chunk_length=chunk_length, message_index_offsets=offsets,
-            message_index_length=len(index_bytes), compression=comp.decode(), compressed_size=len(data),
-            uncompressed_size=len(raw)))
+            message_index_length=len(index_bytes), compression=comp.decode(), compressed_size=data_len,
+            uncompressed_size=raw_len))
         st = self._stats
         if st.message_count == 0:
             st.message_start_time, st.message_end_time = self._chunk_start, self._chunk_end
