@@ -1,0 +1,158 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+r"""Training losses of the paper (§III-B-1), each its own function.
+
+All volumetric terms accept optional per-sample ``weights``: the training loop evaluates the field on a
+random subset of voxels instead of all 100^3 (see ``voxel_sampling.py``), and the weights are the inverse
+sampling probabilities, so weighted sums estimate the full-grid sums of the paper's equations.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import torch
+
+# Our choice (the paper gives neither): 8 thresholds spread over the pressure range, and beta.
+DEFAULT_TAUS: tuple[float, ...] = (0.005, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
+DEFAULT_BETA = 50.0
+
+
+@dataclass(frozen=True)
+class LossWeights:
+    """The paper's loss weights (§III-B-2) and the constants of the terms."""
+
+    w1: float = 0.8  # contact voxels (S > eps) in the weighted MSE
+    w2: float = 0.2  # the rest
+    lambda1: float = 0.5  # weighted MSE inside L_v
+    lambda2: float = 1.0  # soft IoU inside L_v
+    lambda3: float = 0.25  # photometric loss
+    lambda4: float = 0.5  # volumetric loss
+    eps: float = 1e-3  # contact threshold epsilon of the weighted MSE
+    beta: float = DEFAULT_BETA
+    taus: tuple[float, ...] = DEFAULT_TAUS
+    lpips_weight: float = 1.0
+
+
+def _weighted_mean(values: torch.Tensor, weights: torch.Tensor | None, mask: torch.Tensor) -> torch.Tensor:
+    w = mask.to(values.dtype) if weights is None else weights * mask.to(values.dtype)
+    return (values * w).sum() / w.sum().clamp_min(1e-12)
+
+
+def weighted_mse(pred: torch.Tensor, target: torch.Tensor, *, eps: float = 1e-3, w1: float = 0.8, w2: float = 0.2,
+                 weights: torch.Tensor | None = None) -> torch.Tensor:
+    r"""Weighted MSE between predicted and ground-truth tactile fields (paper eq. 9).
+
+    .. math::
+        \mathcal{L}_{wMSE} = \frac{w_1}{A}\sum_{i: S_i > \epsilon} (\hat S_i - S_i)^2
+                           + \frac{w_2}{B}\sum_{i: S_i \le \epsilon} (\hat S_i - S_i)^2
+
+    with A and B the numbers of contact and non-contact voxels (the paper writes the two cases of one
+    expression; we sum them, which is what balancing the classes means). A class that is absent contributes 0.
+    """
+    err = (pred - target) ** 2
+    contact = target > eps
+    total = err.new_zeros(())
+    if bool(contact.any()):
+        total = total + w1 * _weighted_mean(err, weights, contact)
+    if bool((~contact).any()):
+        total = total + w2 * _weighted_mean(err, weights, ~contact)
+    return total
+
+
+def soft_iou_loss(pred: torch.Tensor, target: torch.Tensor, *, taus: Sequence[float] = DEFAULT_TAUS,
+                  beta: float = DEFAULT_BETA, weights: torch.Tensor | None = None) -> torch.Tensor:
+    r"""Differentiable IoU loss over the superlevel sets of 8 thresholds (paper eq. 10).
+
+    .. math::
+        \hat O_{ij} = \mathrm{sigmoid}(\beta(\hat S_i - \tau_j)),\quad O_{ij} = \mathrm{sigmoid}(\beta(S_i - \tau_j))
+
+        \mathcal{L}_{IoU} = 1 - \frac{1}{8}\sum_{j=1}^{8}
+            \frac{\sum_i \hat O_{ij} O_{ij}}{\sum_i (\hat O_{ij} + O_{ij} - \hat O_{ij} O_{ij})}
+
+    Inputs of any shape (the voxels, per object); computed per leading batch item and averaged when
+    ``pred`` has a batch dimension (N, M).
+    """
+    tau = torch.as_tensor(list(taus), dtype=pred.dtype, device=pred.device)
+    p = pred.reshape(pred.shape[0], -1) if pred.dim() > 1 else pred.reshape(1, -1)
+    t = target.reshape(p.shape)
+    w = None if weights is None else weights.reshape(p.shape)
+    o_hat = torch.sigmoid(beta * (p[..., None] - tau))
+    o = torch.sigmoid(beta * (t[..., None] - tau))
+    inter = o_hat * o
+    union = o_hat + o - inter
+    if w is not None:
+        inter, union = inter * w[..., None], union * w[..., None]
+    iou = inter.sum(1) / union.sum(1).clamp_min(1e-12)  # (N, 8)
+    return 1.0 - iou.mean()
+
+
+PerceptualFn = Callable[[torch.Tensor, torch.Tensor], torch.Tensor]
+
+
+def photometric_loss(pred_rgb: torch.Tensor, target_rgb: torch.Tensor, *, perceptual: PerceptualFn | None = None,
+                     lpips_weight: float = 1.0) -> torch.Tensor:
+    r"""Photometric loss on rendered patches (LRM, paper §III-B-1), averaged over views.
+
+    .. math::
+        \mathcal{L}_p = \frac{1}{V}\sum_v \mathrm{MSE}(\hat I_v, I_v) + \lambda_{lpips}\,\mathrm{LPIPS}(\hat I_v, I_v)
+
+    Images (..., 3, h, w) in [0, 1]. LPIPS is used only when ``perceptual`` is given (its weights must be
+    supplied locally, see :func:`load_lpips`); otherwise the term is the MSE alone.
+    """
+    loss = torch.mean((pred_rgb - target_rgb) ** 2)
+    if perceptual is not None:
+        flat_p = pred_rgb.reshape(-1, *pred_rgb.shape[-3:])
+        flat_t = target_rgb.reshape(-1, *target_rgb.shape[-3:])
+        loss = loss + lpips_weight * perceptual(flat_p, flat_t).mean()
+    return loss
+
+
+def volumetric_loss(pred: torch.Tensor, target: torch.Tensor, w: LossWeights,
+                    weights: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+    r"""L_v = lambda1 L_wMSE + lambda2 L_IoU (paper eq. 8); returns the terms and their sum ``volumetric``."""
+    wmse = weighted_mse(pred, target, eps=w.eps, w1=w.w1, w2=w.w2, weights=weights)
+    iou = soft_iou_loss(pred, target, taus=w.taus, beta=w.beta, weights=weights)
+    return {"wmse": wmse, "soft_iou": iou, "volumetric": w.lambda1 * wmse + w.lambda2 * iou}
+
+
+def total_loss(photometric: torch.Tensor | None, volumetric: torch.Tensor | None, w: LossWeights) -> torch.Tensor:
+    r"""L = lambda3 L_p + lambda4 L_v (paper eq. 11); a missing term (None) is left out."""
+    if photometric is None and volumetric is None:
+        raise ValueError("total_loss: both terms are None")
+    out = 0.0
+    if photometric is not None:
+        out = out + w.lambda3 * photometric
+    if volumetric is not None:
+        out = out + w.lambda4 * volumetric
+    return out  # type: ignore[return-value]
+
+
+def load_lpips(weights_path: str | None, net: str = "vgg") -> PerceptualFn | None:
+    """LPIPS built by the ``lpips`` package from a *local* ``.safetensors`` state dict, or None.
+
+    The whole LPIPS state dict (backbone + linear heads) must be in the file: the network is constructed
+    with random, non-downloaded parts and then loaded, so nothing is fetched at run time and nothing is
+    unpickled. Returns None when no path is given (the photometric loss is then the MSE alone); raises a
+    clear error when a path is given but the package or the file is missing.
+    """
+    if not weights_path:
+        return None
+    try:
+        import lpips  # type: ignore[import-not-found]
+    except ImportError as exc:
+        raise ImportError("LPIPS requested (lpips_weights set) but the 'lpips' package is not installed") from exc
+    from tactile_field_ros.model.weights_io import read_tensor_file
+
+    if not str(weights_path).endswith(".safetensors"):
+        raise ValueError(f"lpips_weights: {weights_path} must be a .safetensors state dict")
+    model = lpips.LPIPS(net=net, pretrained=False, pnet_rand=True, verbose=False)
+    model.load_state_dict(read_tensor_file(weights_path), strict=True)
+    model.eval().requires_grad_(False)
+
+    def perceptual(pred: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+        model.to(pred.device)
+        return model(pred, target, normalize=True)
+
+    return perceptual

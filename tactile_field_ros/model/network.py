@@ -1,0 +1,137 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""TactileLRM: the LRM-family network whose density doubles as the tactile field (paper §III-B).
+
+image -> ViT tokens; camera -> embedding; learned triplane tokens -> modulated transformer (cross-attention
+to the image) -> x2 deconvolution -> triplanes; decoder -> raw sigma, rgb. The density is
+sigma = softplus(raw + density_bias) (OpenLRM's activation); the tactile field is S = sigma / gamma (paper
+eq. 7), and rendering uses gamma * S = sigma as density, so the photometric loss and the field loss act on
+the same quantity. Module names equal OpenLRM v1.1's, so its ``model.safetensors`` loads key for key.
+"""
+
+from __future__ import annotations
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from tactile_field_ros.model.camera import CameraEmbedder, pixel_rays
+from tactile_field_ros.model.config import ModelConfig, get_config
+from tactile_field_ros.model.renderer import render_rays
+from tactile_field_ros.model.transformer import TriplaneTransformer
+from tactile_field_ros.model.triplane import Synthesizer, raw_sigma_on_grid, sample_triplane
+from tactile_field_ros.model.vit import ImageEncoder
+
+
+class TactileLRM(nn.Module):
+    """Image (+ camera) -> triplanes -> tactile field / colour; see the module docstring."""
+
+    def __init__(self, config: ModelConfig | str | dict) -> None:
+        super().__init__()
+        cfg = get_config(config)
+        self.config = cfg
+        self.encoder = ImageEncoder(image_size=cfg.image_size, patch=cfg.patch_size, dim=cfg.encoder_dim,
+                                    layers=cfg.encoder_layers, heads=cfg.encoder_heads,
+                                    registers=cfg.encoder_registers, pos_grid=cfg.stored_pos_grid,
+                                    ls_init=cfg.encoder_layerscale_init)
+        self.camera_embedder = CameraEmbedder(cfg.camera_dim)
+        n_tokens = 3 * cfg.triplane_low_res ** 2
+        self.pos_embed = nn.Parameter(torch.randn(1, n_tokens, cfg.transformer_dim) * cfg.transformer_dim ** -0.5)
+        self.transformer = TriplaneTransformer(cfg.transformer_dim, cfg.transformer_layers, cfg.transformer_heads,
+                                               cfg.encoder_dim, cfg.camera_dim)
+        self.upsampler = nn.ConvTranspose2d(cfg.transformer_dim, cfg.triplane_dim, kernel_size=2, stride=2)
+        self.synthesizer = Synthesizer(cfg.triplane_dim, cfg.decoder_hidden, cfg.decoder_layers)
+
+    # --- image -> triplanes -------------------------------------------------------------------------------
+    def encode_image(self, image: torch.Tensor) -> torch.Tensor:
+        """(N, 3, H, W) in [0, 1] -> image tokens (N, 1 + P, E)."""
+        return self.encoder(image)
+
+    def triplane_tokens(self, image_tokens: torch.Tensor, camera: torch.Tensor) -> torch.Tensor:
+        """Transformer over the learned tokens, conditioned on the image and the 16-d camera."""
+        cond = self.camera_embedder(camera)
+        x = self.pos_embed.expand(image_tokens.shape[0], -1, -1)
+        return self.transformer(x, image_tokens, cond)
+
+    def upsample(self, tokens: torch.Tensor) -> torch.Tensor:
+        """(N, 3*h*w, D) plane-major tokens -> planes (N, 3, C, 2h, 2w)."""
+        n, _, d = tokens.shape
+        r = self.config.triplane_low_res
+        x = tokens.reshape(n, 3, r, r, d).permute(0, 1, 4, 2, 3).reshape(n * 3, d, r, r)
+        x = self.upsampler(x)
+        return x.reshape(n, 3, *x.shape[1:])
+
+    def forward_planes(self, image: torch.Tensor, camera: torch.Tensor) -> torch.Tensor:
+        """Image (N, 3, H, W) and normalized 16-d camera (N, 16) -> triplanes (N, 3, C, 2r, 2r)."""
+        return self.upsample(self.triplane_tokens(self.encode_image(image), camera))
+
+    # --- triplanes -> field / colour ----------------------------------------------------------------------
+    def _activate(self, raw: torch.Tensor) -> torch.Tensor:
+        return F.softplus(raw * self.config.raw_sigma_scale + self.config.density_bias)
+
+    def density_and_color(self, planes: torch.Tensor, points: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Density sigma (N, M) = gamma * S and rgb (N, M, 3) at points (N, M, 3) of the network frame."""
+        raw, rgb = self.synthesizer.decoder(sample_triplane(planes, points))
+        return self._activate(raw), rgb
+
+    def tactile_field(self, planes: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
+        """Predicted tactile field S(x) = sigma(x) / gamma (paper eq. 7) at points (N, M, 3); 0 outside the box."""
+        raw = self.synthesizer.decoder.raw_sigma(sample_triplane(planes, points))
+        field = self._activate(raw) / self.config.gamma
+        inside = (points.abs() <= 1.0).all(-1)
+        return torch.where(inside, field, torch.zeros_like(field))
+
+    def tactile_field_grid(self, planes: torch.Tensor, shape: tuple[int, int, int]) -> torch.Tensor:
+        """S on the (D, H, W) voxel-centre grid of the network frame, for planes[0] (exact, separable)."""
+        return self._activate(raw_sigma_on_grid(self.synthesizer.decoder, planes[:1], shape)) / self.config.gamma
+
+    def render(self, planes: torch.Tensor, c2w: torch.Tensor, intrinsics: torch.Tensor, resolution: int,
+               top: int = 0, left: int = 0, size: int | None = None, bg_color: torch.Tensor | None = None,
+               deterministic: bool = False) -> dict[str, torch.Tensor]:
+        """Render a size x size crop of a view imagined at ``resolution`` px: rgb (N, 3, size, size), opacity.
+
+        ``c2w`` (N, 4, 4) are OpenCV camera-to-network-frame poses, ``intrinsics`` (N, 3, 3) normalized.
+        """
+        size = resolution if size is None else size
+        o, d = pixel_rays(c2w.to(planes.dtype), intrinsics.to(planes.dtype), resolution, top, left, size)
+        if bg_color is None:
+            bg_color = torch.ones(planes.shape[0], 3, device=planes.device, dtype=planes.dtype)
+        out = render_rays(lambda p: self.density_and_color(planes, p), o, d, self.config.samples_per_ray,
+                          bg_color, deterministic=deterministic)
+        n = planes.shape[0]
+        return {"rgb": out["rgb"].reshape(n, size, size, 3).permute(0, 3, 1, 2),
+                "opacity": out["opacity"].reshape(n, size, size)}
+
+    def forward(self, image: torch.Tensor, camera: torch.Tensor, points: torch.Tensor | None = None,
+                ray_origins: torch.Tensor | None = None, ray_dirs: torch.Tensor | None = None,
+                bg_color: torch.Tensor | None = None, deterministic: bool = False) -> dict[str, torch.Tensor]:
+        """One call for training (so DDP sees a single forward): planes, field at points, rendered rays.
+
+        ``points`` (N, M, 3) network-frame query points -> ``field`` (N, M) = S; ``ray_origins``/``ray_dirs``
+        (N, R, 3) -> ``rgb`` (N, R, 3) and ``opacity`` (N, R).
+        """
+        if self.trunk_frozen():  # paper's fine-tuning: no graph (and no memory) for the frozen trunk
+            with torch.no_grad():
+                tokens = self.triplane_tokens(self.encode_image(image), camera)
+        else:
+            tokens = self.triplane_tokens(self.encode_image(image), camera)
+        planes = self.upsample(tokens)
+        out: dict[str, torch.Tensor] = {"planes": planes}
+        if points is not None:
+            out["field"] = self.tactile_field(planes, points)
+        if ray_origins is not None and ray_dirs is not None:
+            if bg_color is None:
+                bg_color = torch.ones(planes.shape[0], 3, device=planes.device, dtype=planes.dtype)
+            out.update(render_rays(lambda p: self.density_and_color(planes, p), ray_origins.to(planes.dtype),
+                                   ray_dirs.to(planes.dtype), self.config.samples_per_ray, bg_color,
+                                   deterministic=deterministic))
+        return out
+
+    def trunk_frozen(self) -> bool:
+        """True when encoder, camera embedding, triplane tokens and transformer all have requires_grad False."""
+        trunk = [self.encoder, self.camera_embedder, self.transformer]
+        return not self.pos_embed.requires_grad and not any(p.requires_grad for m in trunk for p in m.parameters())
+
+    def num_parameters(self) -> int:
+        """Parameter count (works on the meta device too)."""
+        return sum(p.numel() for p in self.parameters())

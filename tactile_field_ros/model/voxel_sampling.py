@@ -1,0 +1,48 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Grid coordinates and the random voxel subsets the volumetric losses are computed on.
+
+Deviation from the paper, on purpose: the paper sums its volumetric losses over all 100^3 voxels. Evaluating
+the decoder at 10^6 points per object per step is the dominant cost on a CPU, so each step draws ``n``
+voxels from a mixture: a fraction uniformly over the whole grid and the rest uniformly over the object
+(S > 0). Every sample carries the weight 1 / (n * p_i) (p_i its probability), so weighted sums are unbiased
+estimates of the full-grid sums and the losses keep the paper's meaning while contact and object voxels,
+rare in the grid, are seen often.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def grid_points(shape: tuple[int, int, int]) -> np.ndarray:
+    """Voxel centres (D*H*W, 3) in C order: field[i, j, k] at x_i = -1 + (i + 0.5) * 2 / D (y: H, z: W)."""
+    axes = [-1.0 + (np.arange(n) + 0.5) * 2.0 / n for n in shape]
+    x, y, z = np.meshgrid(*axes, indexing="ij")
+    return np.stack([x.ravel(), y.ravel(), z.ravel()], axis=-1).astype(np.float32)
+
+
+def index_to_points(flat_index: np.ndarray, shape: tuple[int, int, int]) -> np.ndarray:
+    """Voxel centres (n, 3) of flat C-order indices."""
+    i, j, k = np.unravel_index(flat_index, shape)
+    ijk = np.stack([i, j, k], axis=-1).astype(np.float64)
+    return (-1.0 + (ijk + 0.5) * 2.0 / np.asarray(shape, dtype=np.float64)).astype(np.float32)
+
+
+def sample_voxels(object_index: np.ndarray, total: int, n: int, rng: np.random.Generator,
+                  object_fraction: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """Draw ``n`` flat voxel indices and their importance weights (mean weight ~ 1, sums estimate totals / n).
+
+    ``object_index``: flat indices of the voxels with S > 0; ``total``: number of voxels in the grid.
+    """
+    n_obj = len(object_index)
+    frac = object_fraction if n_obj > 0 else 0.0
+    k_obj = int(round(n * frac))
+    uniform = rng.integers(0, total, size=n - k_obj)
+    chosen = np.concatenate([uniform, object_index[rng.integers(0, n_obj, size=k_obj)]]) if k_obj else uniform
+    in_object = np.zeros(total, dtype=bool)
+    in_object[object_index] = True
+    # mixture probability of drawing voxel i in one draw
+    p = (1.0 - frac) / total + frac * in_object[chosen] / max(n_obj, 1)
+    weights = (1.0 / (total * p)).astype(np.float32)
+    return chosen.astype(np.int64), weights
