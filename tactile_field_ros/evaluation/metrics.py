@@ -90,7 +90,8 @@ def nearest_neighbour_distances(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarra
     b = as_finite_array(b, "b", shape=(None, 3))
     if b.shape[0] == 0:
         raise ValidationError("b: nearest neighbours need at least one point to search")
-    dist, idx = cKDTree(b).query(a, k=1)
+    # Unbalanced build is quicker for the lattice-aligned surfaces; queries use every core.
+    dist, idx = cKDTree(b, balanced_tree=False).query(a, k=1, workers=-1)
     return np.asarray(dist, dtype=np.float64), np.asarray(idx, dtype=np.int64)
 
 
