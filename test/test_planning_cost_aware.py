@@ -56,7 +56,6 @@ def test_interaction_cost_of_a_straight_line(soft_slab):
     assert interaction_cost(soft_slab, pts, 2.0) == pytest.approx(3.0 + 2.0 * 0.2 * 8 / 12, rel=1e-5)
 
 
-@pytest.mark.slow
 def test_experiment_rows_report_equal_success_and_lower_pressure():
     rows = cost_aware_experiment(kinds=("light",), lams=(5.0,), n_trials=2, grid=32, progress=False)
     thr, ca = rows

@@ -48,49 +48,75 @@ def reference_shortest_path(
     margin: float = 0.0,
     sweeps: int = 60,
 ) -> ReferencePath:
-    """Shortest start→goal path avoiding {field > tau}: Dijkstra on the grid, then any-angle shortening."""
+    """Shortest start→goal path avoiding {field > tau}: Dijkstra on the grid, then any-angle shortening.
+
+    Two searches pick candidate homotopy classes: 26-connected on the field's own voxels, and
+    98-connected (moves up to 2 cells per axis) on voxels pooled 2x2x2, whose metric is ~3x closer to
+    Euclidean, so a class that only *looks* shorter on the 26-grid is less often chosen. Both are pulled
+    taut on the full-resolution grid and the shorter one is kept (every candidate is a valid path).
+    """
     gf = field if isinstance(field, GridField) else GridField(field)
     s, g = check_query(gf, tau, start, goal)
     if gf.segment_max(s, g) <= tau:
         pts = np.stack([s, g])
         d = path_length(pts)
         return ReferencePath(pts, d, d, d)
-    grid_pts = _dijkstra_path(gf, tau, s, g, margin)
-    pts = np.vstack([s, grid_pts, g])
-    grid_len = path_length(pts)
-    pulled = _string_pull(gf, tau, pts)
-    pulled_len = path_length(pulled)
-    final = shorten_path(gf, tau, pulled, sweeps=sweeps)
-    return ReferencePath(final, path_length(final), grid_len, pulled_len)
+    best: ReferencePath | None = None
+    for coarsen, reach in ((1, 1), (2, 2)):
+        try:
+            grid_pts = _dijkstra_path(gf, tau, s, g, margin, coarsen, reach)
+        except NoPathFoundError:
+            if coarsen == 1:
+                raise
+            continue  # pooling closed a narrow passage; the fine search stands
+        pts = np.vstack([s, grid_pts, g])
+        pulled = _string_pull(gf, tau, pts)
+        final = shorten_path(gf, tau, pulled, sweeps=sweeps)
+        cand = ReferencePath(final, path_length(final), path_length(pts), path_length(pulled))
+        if best is None or cand.length < best.length:
+            best = cand
+    assert best is not None
+    return best
 
 
-def _dijkstra_path(gf: GridField, tau: float, s: np.ndarray, g: np.ndarray, margin: float) -> np.ndarray:
-    """Voxel-centre waypoints of the 26-connected shortest path between the voxels of s and g."""
-    v = gf.voxel
+def _dijkstra_path(
+    gf: GridField, tau: float, s: np.ndarray, g: np.ndarray, margin: float, coarsen: int = 1, reach: int = 1
+) -> np.ndarray:
+    """Cell-centre waypoints of the shortest grid path between the cells of s and g.
+
+    Cells are ``coarsen``^3 voxel blocks (blocked if any voxel is); moves go up to ``reach`` cells per
+    axis and are allowed only when every cell of the box they span is free, so each move is a valid
+    straight motion on the voxel grid.
+    """
+    v = gf.voxel * coarsen
     box_lo = np.minimum.reduce([gf.lo, s, g]) - margin
     box_hi = np.maximum.reduce([gf.hi, s, g]) + margin
     pad_lo = np.ceil((gf.lo - box_lo) / v - 1e-9).astype(int)
-    pad_hi = np.ceil((box_hi - gf.hi) / v - 1e-9).astype(int)
-    shape = tuple(int(x) for x in gf.shape + pad_lo + pad_hi)
+    n_cells = np.ceil(gf.shape / coarsen).astype(int)
+    pad_hi = np.ceil((box_hi - (gf.lo + n_cells * v)) / v - 1e-9).astype(int).clip(min=0)
+    shape = tuple(int(x) for x in n_cells + pad_lo + pad_hi)
     origin = gf.lo - pad_lo * v
+    blocked_fine = np.zeros(tuple(int(x) for x in n_cells * coarsen), dtype=bool)
+    blocked_fine[: gf.shape[0], : gf.shape[1], : gf.shape[2]] = gf.values > tau
+    pooled = blocked_fine.reshape(n_cells[0], coarsen, n_cells[1], coarsen, n_cells[2], coarsen).any(axis=(1, 3, 5))
     free = np.ones(shape, dtype=bool)
-    sl = tuple(slice(int(pad_lo[d]), int(pad_lo[d] + gf.shape[d])) for d in range(3))
-    free[sl] = gf.values <= tau
+    free[tuple(slice(int(pad_lo[d]), int(pad_lo[d] + n_cells[d])) for d in range(3))] = ~pooled
     n = int(np.prod(shape))
     flat = np.arange(n).reshape(shape)
+    strides = np.array([shape[1] * shape[2], shape[2], 1])
     rows, cols, weights = [], [], []
-    offsets = [o for o in itertools.product((-1, 0, 1), repeat=3) if o > (0, 0, 0)]  # 13 forward moves
+    steps = range(-reach, reach + 1)
+    offsets = [o for o in itertools.product(steps, repeat=3) if o > (0, 0, 0) and np.gcd.reduce(np.abs(o)) == 1]
     for o in offsets:
-        src = tuple(slice(0, shape[d] - 1) if o[d] == 1 else (slice(1, shape[d]) if o[d] == -1 else slice(None))
-                    for d in range(3))
+        # Source cells p for which p + o stays inside the grid.
+        src = tuple(slice(max(0, -o[d]), shape[d] - max(0, o[d])) for d in range(3))
         ok = np.ones(free[src].shape, dtype=bool)
-        # Every voxel of the block spanned by the move must be free (no corner cutting).
-        for sub in itertools.product(*[(0, o[d]) if o[d] else (0,) for d in range(3)]):
-            part = tuple(_shift(src[d], sub[d]) for d in range(3))
-            ok &= free[part]
+        # Every cell of the box spanned by the move must be free (no corner cutting).
+        for sub in itertools.product(*[range(min(0, o[d]), max(0, o[d]) + 1) for d in range(3)]):
+            ok &= free[tuple(_shift(src[d], sub[d]) for d in range(3))]
         a = flat[src][ok]
         rows.append(a)
-        cols.append(a + int(np.dot(o, [shape[1] * shape[2], shape[2], 1])))
+        cols.append(a + int(np.dot(o, strides)))
         weights.append(np.full(a.shape[0], float(np.linalg.norm(np.asarray(o) * v))))
     graph = sparse.csr_matrix(
         (np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
@@ -98,6 +124,8 @@ def _dijkstra_path(gf: GridField, tau: float, s: np.ndarray, g: np.ndarray, marg
 
     def cell(p: np.ndarray) -> int:
         idx = np.clip(np.floor((p - origin) / v).astype(int), 0, np.asarray(shape) - 1)
+        if not free[tuple(idx)]:
+            raise NoPathFoundError(f"reference: the cell of {p.tolist()} is blocked at coarsening {coarsen}")
         return int(np.ravel_multi_index(tuple(idx), shape))
 
     a, b = cell(s), cell(g)
