@@ -49,7 +49,7 @@ def plot_paths(
     ax.set_aspect("equal")
     ax.set_xlabel("x")
     ax.set_ylabel("y")
-    ax.set_title(f"slice z = {z:+.2f}")
+    ax.set_title(f"field slice z = {z:+.2f}, paths projected onto xy")
     ax.legend(fontsize=7, loc="upper right")
     ax3 = fig.add_subplot(1, 2, 2, projection="3d")
     centres = grid.centres()
