@@ -79,24 +79,26 @@ def main() -> int:
           f"r={DEFAULT_RADIUS} K={DEFAULT_K} eps={DEFAULT_EPS}, {np.count_nonzero(s == 0) / s.size:.0%} zero pressures")
 
     tracemalloc.start()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     fast = tactile_field_on_grid(pts, s, occupied.reshape(shape), workers=args.workers)
-    t_fast = time.perf_counter() - t0
+    t_fast, c_fast = time.perf_counter() - t0, time.process_time() - c0
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20
     touched = int(np.count_nonzero(fast > DEFAULT_EPS))
-    print(f"fast grid path: {t_fast:.2f} s, peak traced memory {peak / 2**30:.2f} GiB "
+    print(f"fast grid path: {t_fast:.2f} s wall ({c_fast:.2f} s CPU, {args.workers} workers), "
+          f"peak traced memory {peak / 2**30:.2f} GiB "
           f"(process max RSS so far {rss:.2f} GiB, input included), {touched:,} voxels above eps")
     ok = t_fast <= 5.0 and peak <= 4 * 2**30
     if args.skip_reference:
         return 0 if ok else 1
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     ref = tactile_field(pts, s, centres, occupied).reshape(shape)
-    t_ref = time.perf_counter() - t0
+    t_ref, c_ref = time.perf_counter() - t0, time.process_time() - c0
     same = bool(np.array_equal(fast, ref))
-    print(f"reference per-voxel cKDTree query: {t_ref:.2f} s; ratio {t_ref / t_fast:.1f}x; "
+    print(f"reference per-voxel cKDTree query: {t_ref:.2f} s wall ({c_ref:.2f} s CPU); ratio {t_ref / t_fast:.1f}x "
+          f"wall, {c_ref / c_fast:.1f}x CPU; "
           f"identical fields: {same} (max |diff| {float(np.abs(fast - ref).max()):.3g})")
     ok = ok and same and t_ref / t_fast >= 20.0
     print("goals (<= 5 s, >= 20x, <= 4 GB, identical):", "met" if ok else "NOT met")

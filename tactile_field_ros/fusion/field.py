@@ -31,6 +31,7 @@ import math
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+from scipy.ndimage import minimum_filter
 from scipy.spatial import cKDTree
 
 from tactile_field_ros.validation import ValidationError, as_array, as_finite_array
@@ -41,7 +42,7 @@ DEFAULT_EPS = 0.01
 
 #: Below this many points the grid path computes top-K directly instead of first bounding it on a
 #: subsample (see :func:`tactile_field_on_grid`).
-_DIRECT_BELOW = 300_000
+_DIRECT_BELOW = 200_000
 _SUBSAMPLE_STRIDE = 6
 _CHUNK = 1 << 19
 
@@ -169,6 +170,14 @@ class _PaddedLattice:
         self.offsets = np.array(offsets, dtype=np.int64)
         self.offset_lin = self.offsets @ self.strides
 
+    def stencil_min(self, thr: np.ndarray) -> np.ndarray:
+        """Per cell, the smallest threshold among the voxels a sample in that cell could reach."""
+        footprint = np.zeros(tuple(2 * self.m + 1), dtype=bool)
+        footprint[tuple((self.offsets + self.m).T)] = True
+        # The stencil is symmetric, so the filter's mirroring convention does not matter.
+        return minimum_filter(thr.reshape(tuple(self.pshape)), footprint=footprint, mode="constant",
+                              cval=np.inf).ravel()
+
     def padded_flat(self, grid: np.ndarray, fill: float) -> np.ndarray:
         out = np.full(tuple(self.pshape), fill, dtype=grid.dtype)
         p = self.pad
@@ -182,34 +191,47 @@ class _PaddedLattice:
 
 
 def _pairs_for_chunk(
-    pts: np.ndarray, s: np.ndarray, lat: _PaddedLattice, thr: np.ndarray, r2: float
+    cols: np.ndarray, s: np.ndarray, lat: _PaddedLattice, thr: np.ndarray, stencil_min: np.ndarray | None, r2: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(target, value) pairs with value > thr[target] within r, plus targets of value == thr[target]."""
-    ijk = np.floor((pts + 1.0) / lat.h).astype(np.int64)
-    keep = np.all((ijk >= -lat.m) & (ijk < lat.shape + lat.m), axis=1)
-    if not keep.all():
-        pts, s, ijk = pts[keep], s[keep], ijk[keep]
-    base = (ijk + lat.pad) @ lat.strides
-    # Squared per-axis distances to the centres of the 2m+1 voxels around each sample along that axis,
-    # formed exactly as the reference forms them ((p - c) ** 2 with c = -1 + (i + 0.5) * h).
-    sq = []
-    for a in range(3):
-        col, i = pts[:, a], ijk[:, a]
-        sq.append({v: np.square(col - (-1.0 + (i + v + 0.5) * lat.h[a])) for v in range(-lat.m[a], lat.m[a] + 1)})
+    """(target, value) pairs with value > thr[target] within r, plus targets of value == thr[target].
+
+    ``cols`` is (3, n): one contiguous row of coordinates per axis.
+    """
+    reach = float(np.min(lat.m * lat.h))
+    if cols.size and (float(cols.min()) < -1.0 - reach or float(cols.max()) >= 1.0 + reach):
+        keep = np.all((cols >= (-1.0 - lat.m * lat.h)[:, None]) & (cols < (1.0 + lat.m * lat.h)[:, None]), axis=0)
+        cols, s = cols[:, keep], s[keep]
+    # Padded lattice index per axis (non-negative now, so truncation is floor).
+    ia = [((cols[a] + 1.0) * (1.0 / lat.h[a]) + float(lat.pad[a])).astype(np.int64) for a in range(3)]
+    base = ia[0] * lat.strides[0] + ia[1] * lat.strides[1] + ia[2]
+    if stencil_min is not None:  # drop samples below the bound of every voxel they could reach
+        keep = np.flatnonzero(s >= stencil_min[base])
+        cols, ia, s, base = [c[keep] for c in cols], [i[keep] for i in ia], s[keep], base[keep]
+    # thr[base + lin] read as a shifted view thr[lin - lo:][base + lo]: no per-offset index array.
+    lo = int(lat.offset_lin.min())
+    base_lo = base + lo
+    t = np.empty(s.shape[0], dtype=np.float32)
+    ok = np.empty(s.shape[0], dtype=bool)
     tg_out, val_out, tie_out = [], [], []
-    for o, lin in zip(lat.offsets.tolist(), lat.offset_lin.tolist()):
-        tgt = base + lin
-        t = thr[tgt]
-        cand = np.flatnonzero(s >= t)  # +inf (unoccupied) never passes; -inf (no bound) always does
+    for o, lin in zip((lat.offsets - lat.pad + 0.5).tolist(), lat.offset_lin.tolist()):
+        np.take(thr[lin - lo :], base_lo, out=t)
+        np.greater_equal(s, t, out=ok)  # +inf (unoccupied) never passes; -inf (no bound) always does
+        cand = np.flatnonzero(ok)
         if cand.size == 0:
             continue
-        near = (sq[0][o[0]][cand] + sq[1][o[1]][cand]) + sq[2][o[2]][cand] <= r2
-        cand = cand[near]
+        # Squared distance to the target centre -1 + (i + 0.5) * h, formed exactly as the reference does
+        # (ia + o - pad + 0.5 is the same half-integer i + 0.5, exactly).
+        d2 = None
+        for a in range(3):
+            d = cols[a][cand] - (-1.0 + (ia[a][cand] + o[a]) * lat.h[a])
+            d2 = d * d if d2 is None else d2 + d * d
+        cand = cand[d2 <= r2]
         sv, tv = s[cand], t[cand]
         above = sv > tv
-        tg_out.append(tgt[cand[above]])
+        tgt = base[cand] + lin
+        tg_out.append(tgt[above])
         val_out.append(sv[above])
-        tie_out.append(tgt[cand[~above]])
+        tie_out.append(tgt[~above])
     if not tg_out:
         empty = np.zeros(0, dtype=np.int64)
         return empty, np.zeros(0, dtype=np.float32), empty
@@ -217,7 +239,7 @@ def _pairs_for_chunk(
 
 
 def _top_k_on_lattice(
-    pts: np.ndarray, s: np.ndarray, lat: _PaddedLattice, occ_pad: np.ndarray, r2: float, k: int, workers: int
+    cols: np.ndarray, s: np.ndarray, lat: _PaddedLattice, occ_pad: np.ndarray, r2: float, k: int, workers: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Exact top-K rows for every reached voxel: (padded flat index (A,), rows (A, K), counts (A,)).
 
@@ -227,20 +249,22 @@ def _top_k_on_lattice(
     samples equal to T_v are only counted, since any of them is as good as another.
     """
     thr = np.where(occ_pad, -np.inf, np.inf).astype(np.float32)
+    stencil_min = None
     if s.shape[0] >= _DIRECT_BELOW:
         sub_idx, sub_rows, sub_counts = _top_k_on_lattice(
-            pts[::_SUBSAMPLE_STRIDE], s[::_SUBSAMPLE_STRIDE], lat, occ_pad, r2, k, workers
+            np.ascontiguousarray(cols[:, ::_SUBSAMPLE_STRIDE]), s[::_SUBSAMPLE_STRIDE], lat, occ_pad, r2, k, workers
         )
         full = sub_counts == k
         thr[sub_idx[full]] = sub_rows[full, k - 1].astype(np.float32)
+        stencil_min = lat.stencil_min(thr)
 
     starts = range(0, s.shape[0], _CHUNK)
-    work = [(pts[a : a + _CHUNK], s[a : a + _CHUNK]) for a in starts]
+    work = [(cols[:, a : a + _CHUNK], s[a : a + _CHUNK]) for a in starts]
     if workers > 1 and len(work) > 1:
         with ThreadPoolExecutor(max_workers=workers) as pool:  # numpy releases the GIL in these loops
-            parts = list(pool.map(lambda w: _pairs_for_chunk(w[0], w[1], lat, thr, r2), work))
+            parts = list(pool.map(lambda w: _pairs_for_chunk(w[0], w[1], lat, thr, stencil_min, r2), work))
     else:
-        parts = [_pairs_for_chunk(p, v, lat, thr, r2) for p, v in work]
+        parts = [_pairs_for_chunk(p, v, lat, thr, stencil_min, r2) for p, v in work]
     if parts:
         tgt = np.concatenate([p[0] for p in parts])
         val = np.concatenate([p[1] for p in parts])
@@ -316,7 +340,9 @@ def tactile_field_on_grid(
         return out
     lat = _PaddedLattice(occ.shape, radius)
     occ_pad = lat.padded_flat(occ, False)
-    active, rows, counts = _top_k_on_lattice(pts, s, lat, occ_pad, radius * radius, k, workers)
+    cols = np.ascontiguousarray(pts.T)  # (3, N): contiguous per-axis rows for the inner loop
+    del pts
+    active, rows, counts = _top_k_on_lattice(cols, s, lat, occ_pad, radius * radius, k, workers)
     if active.size:
         out.ravel()[lat.unpadded_index(active)] = mean_of_top_values(rows, counts)
     return out
