@@ -194,6 +194,8 @@ def openlrm_v11_config_json(size: str) -> dict[str, Any]:
 
 # tiny: 64 px input, patch 8 (64 tokens + CLS), 4+4 layers at width 128, 3x16x16 tokens -> 3x32x32x32 planes,
 # 16+16 samples per ray; about 2 M parameters so that training on two CPU cores makes progress in minutes.
+# raw_sigma_scale = gamma puts the decoder's raw output on the tactile scale (S ~ raw for raw > 0.05): trained
+# from scratch, a plain softplus(raw - 1) / 100 would need raw ~ 60 for S = 0.6, hundreds of Adam steps away.
 TINY = ModelConfig(
     name="tiny",
     image_size=64,
@@ -210,6 +212,7 @@ TINY = ModelConfig(
     decoder_hidden=32,
     decoder_layers=4,
     samples_per_ray=32,
+    raw_sigma_scale=100.0,
 )
 
 PRESETS: dict[str, ModelConfig] = {

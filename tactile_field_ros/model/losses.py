@@ -14,9 +14,11 @@ from dataclasses import dataclass
 
 import torch
 
-# Our choice (the paper gives neither): 8 thresholds spread over the pressure range, and beta.
-DEFAULT_TAUS: tuple[float, ...] = (0.005, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)
-DEFAULT_BETA = 50.0
+# Our choice (the paper gives neither): 8 thresholds over the pressure range, the first below the
+# ground truth's epsilon (0.01, fusion.field.DEFAULT_EPS) so that one level is the whole object, and a beta
+# sharp enough to separate 0 from epsilon there (sigmoid(500 * -0.005) = 0.08 vs 0.92).
+DEFAULT_TAUS: tuple[float, ...] = (0.005, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65)
+DEFAULT_BETA = 500.0
 
 
 @dataclass(frozen=True)
@@ -29,7 +31,7 @@ class LossWeights:
     lambda2: float = 1.0  # soft IoU inside L_v
     lambda3: float = 0.25  # photometric loss
     lambda4: float = 0.5  # volumetric loss
-    eps: float = 1e-3  # contact threshold epsilon of the weighted MSE
+    eps: float = 0.02  # contact: S > eps; above the GT epsilon 0.01 of untouched voxels (safe in float16)
     beta: float = DEFAULT_BETA
     taus: tuple[float, ...] = DEFAULT_TAUS
     lpips_weight: float = 1.0
@@ -40,7 +42,7 @@ def _weighted_mean(values: torch.Tensor, weights: torch.Tensor | None, mask: tor
     return (values * w).sum() / w.sum().clamp_min(1e-12)
 
 
-def weighted_mse(pred: torch.Tensor, target: torch.Tensor, *, eps: float = 1e-3, w1: float = 0.8, w2: float = 0.2,
+def weighted_mse(pred: torch.Tensor, target: torch.Tensor, *, eps: float = 0.02, w1: float = 0.8, w2: float = 0.2,
                  weights: torch.Tensor | None = None) -> torch.Tensor:
     r"""Weighted MSE between predicted and ground-truth tactile fields (paper eq. 9).
 

@@ -64,6 +64,12 @@ class PredictTimings:
         return self.encoder_s + self.transformer_s + self.field_s
 
 
+def _moved_grid(shape: tuple[int, int, int], transform: np.ndarray) -> np.ndarray:
+    """Object-frame voxel centres mapped into the network frame, (D*H*W, 3) float32."""
+    pts = grid_points(shape)
+    return (pts @ transform[:3, :3].T.astype(np.float32) + transform[:3, 3].astype(np.float32)).astype(np.float32)
+
+
 def _as_image_tensor(image: np.ndarray | torch.Tensor) -> torch.Tensor:
     img = torch.as_tensor(np.asarray(image)) if not isinstance(image, torch.Tensor) else image
     if img.dim() != 3:
@@ -85,12 +91,16 @@ def _sync(device: torch.device) -> None:
 @torch.no_grad()
 def predict_field(model: TactileLRM, image: np.ndarray | torch.Tensor,
                   camera: SourceCamera | np.ndarray | None = None, grid_shape: tuple[int, int, int] = (100, 100, 100),
-                  *, chunk: int = 262_144, timings: PredictTimings | None = None) -> np.ndarray:
+                  *, chunk: int = 262_144, timings: PredictTimings | None = None, exact: bool = True) -> np.ndarray:
     """Predicted tactile field (D, H, W) float32 on the brief's grid over [-1, 1]^3.
 
     ``image``: (H, W, 3) or (3, H, W), uint8 or float in [0, 1]. ``camera``: a :class:`SourceCamera` (grid in
     the object frame), a normalized 16-d camera feature (grid in the network frame) or None (OpenLRM's
-    default camera, network frame). Queries run in chunks of ``chunk`` points.
+    default camera, network frame). On the network-frame grid the field is computed exactly with the
+    separable triplane evaluation (``triplane.raw_sigma_on_grid``). In the object frame the rotated voxel
+    centres are queried point by point in chunks of ``chunk`` (``exact=True``), or the network-frame grid is
+    computed and trilinearly resampled at them (``exact=False``: about 4x faster, interpolation error at the
+    grid spacing; voxels that leave the network box are 0 either way).
     """
     if len(grid_shape) != 3 or min(grid_shape) < 1:
         raise ValidationError(f"grid_shape: expected three positive sizes, got {grid_shape}")
@@ -115,13 +125,21 @@ def predict_field(model: TactileLRM, image: np.ndarray | torch.Tensor,
     planes = model.upsample(model.triplane_tokens(tokens, cam))
     _sync(device)
     t2 = time.perf_counter()
-    pts = grid_points(tuple(int(s) for s in grid_shape))
-    if transform is not None:
-        pts = (pts @ transform[:3, :3].T.astype(np.float32) + transform[:3, 3].astype(np.float32))
-    pts_t = torch.from_numpy(pts).to(device)
-    out = torch.empty(pts_t.shape[0], dtype=torch.float32, device=device)
-    for s in range(0, pts_t.shape[0], chunk):
-        out[s:s + chunk] = model.tactile_field(planes, pts_t[None, s:s + chunk])[0].float()
+    shape = tuple(int(s) for s in grid_shape)
+    if transform is None:
+        out = model.tactile_field_grid(planes, shape).float()
+    elif not exact:
+        net_grid = model.tactile_field_grid(planes, shape).float()
+        pts = torch.from_numpy(_moved_grid(shape, transform)).to(device)
+        # grid_sample's (x, y, z) index (W, H, D): our field is (D=x, H=y, W=z), so pass (z, y, x)
+        out = torch.nn.functional.grid_sample(net_grid[None, None], pts.flip(-1).reshape(1, 1, 1, -1, 3),
+                                              mode="bilinear", padding_mode="zeros", align_corners=False)
+        out = out.reshape(shape)
+    else:
+        pts_t = torch.from_numpy(_moved_grid(shape, transform)).to(device)
+        out = torch.empty(pts_t.shape[0], dtype=torch.float32, device=device)
+        for s in range(0, pts_t.shape[0], chunk):
+            out[s:s + chunk] = model.tactile_field(planes, pts_t[None, s:s + chunk])[0].float()
     _sync(device)
     t3 = time.perf_counter()
     if timings is not None:

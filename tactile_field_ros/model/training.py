@@ -78,6 +78,7 @@ class TrainConfig:
     log_every: int = 1
     name: str = "model"
     progress: bool = True
+    replica_checkpoints: bool = False  # every DDP rank also writes out_dir/replica_<rank>.safetensors (checks)
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
@@ -375,6 +376,11 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
                                extra={"train_config": asdict(cfg)})
     else:
         path = final.with_name(final.name + ".safetensors")
+    if cfg.replica_checkpoints:
+        from safetensors.torch import save_file
+
+        save_file({k: v.detach().cpu().contiguous() for k, v in model.state_dict().items()},
+                  str(out_dir / f"replica_{rank}.safetensors"))
     if distributed:
         dist.barrier()
     return path

@@ -1,0 +1,85 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Dataset shards + manifest: round trip, validation, the source-view normalization of the loader."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from safetensors import safe_open
+
+from tactile_field_ros.model.camera import canonical_c2w
+from tactile_field_ros.model.dataset import ObjectSample, TactileFieldDataset, read_manifest, write_dataset
+from tactile_field_ros.model.toy_data import toy_object_samples
+from tactile_field_ros.model.voxel_sampling import grid_points
+from tactile_field_ros.types import ValidationError
+
+
+@pytest.fixture(scope="module")
+def toy_dir(tmp_path_factory):
+    root = tmp_path_factory.mktemp("ds")
+    write_dataset(root, toy_object_samples(5, views=4, image_size=16, grid=(12, 10, 8)), objects_per_shard=2,
+                  progress=False)
+    return root
+
+
+def test_manifest_and_shards(toy_dir):
+    m = read_manifest(toy_dir)
+    assert m["views"] == 4 and m["image_size"] == [16, 16] and m["grid_shape"] == [12, 10, 8]
+    assert m["shards"] == ["shard_00000.safetensors", "shard_00001.safetensors", "shard_00002.safetensors"]
+    assert [o["split"] for o in m["objects"]].count("test") == 1
+    with safe_open(str(toy_dir / "shard_00000.safetensors"), framework="np") as f:
+        assert f.get_tensor("ball_000/images").dtype == np.uint8
+        assert f.get_tensor("ball_000/cameras").shape == (4, 16)
+        assert f.get_tensor("ball_000/field").dtype == np.float16
+    assert not list(toy_dir.glob("*.pkl")) and not list(toy_dir.glob("*.pt"))
+
+
+def test_loader_normalizes_to_the_source_view(toy_dir):
+    ds = TactileFieldDataset(toy_dir, "train", side_views=2, voxel_samples=None)
+    assert len(ds) == 4 * 4
+    item = ds[5]
+    dist = np.linalg.norm(item["view_c2w"][0, :3, 3].numpy())
+    np.testing.assert_allclose(item["view_c2w"][0].numpy(), canonical_c2w(dist), atol=1e-5)
+    np.testing.assert_allclose(item["camera"][:12].numpy(), [1, 0, 0, 0, 0, 0, -1, -dist, 0, 1, 0, 0], atol=1e-5)
+    # voxel points are the object-frame grid moved by the same rigid transform; values are the stored field
+    t = item["object_to_net"].numpy().astype(np.float64)
+    pts_obj = (item["points"].numpy() - t[:3, 3]) @ t[:3, :3]
+    np.testing.assert_allclose(pts_obj, grid_points((12, 10, 8)), atol=1e-5)
+    assert item["target"].shape == (960,) and float(item["weights"].sum()) == 960
+    assert item["image"].max() <= 1.0 and item["image"].shape == (3, 16, 16)
+    assert ds[5]["view"] == item["view"] and not np.array_equal(ds[5]["view_c2w"], ds[6]["view_c2w"])
+
+
+def test_sampled_voxels_and_epochs(toy_dir):
+    ds = TactileFieldDataset(toy_dir, "test", side_views=3, voxel_samples=64, seed=3)
+    a = ds[0]
+    assert a["points"].shape == (64, 3) and ds[0]["points"].equal(a["points"])  # deterministic per epoch
+    ds.set_epoch(1)
+    assert not ds[0]["points"].equal(a["points"])
+
+
+def test_validation_errors(tmp_path):
+    good = toy_object_samples(1, views=2, image_size=8, grid=(4, 4, 4))[0]
+    with pytest.raises(ValidationError, match="images"):
+        ObjectSample("a", "plant", "train", good.images.astype(np.float32), good.c2w, good.intrinsics, good.field)
+    with pytest.raises(ValidationError, match="split"):
+        ObjectSample("a", "plant", "val", good.images, good.c2w, good.intrinsics, good.field)
+    with pytest.raises(ValidationError, match="object_id"):
+        ObjectSample("a/b", "plant", "train", good.images, good.c2w, good.intrinsics, good.field)
+    bad = good.field.copy()
+    bad[0, 0, 0] = np.nan
+    with pytest.raises(ValidationError, match="field"):
+        ObjectSample("a", "plant", "train", good.images, good.c2w, good.intrinsics, bad)
+    write_dataset(tmp_path, [good], progress=False)
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    manifest["version"] = 99
+    (tmp_path / "manifest.json").write_text(json.dumps(manifest))
+    with pytest.raises(ValidationError, match="version"):
+        read_manifest(tmp_path)
+    with pytest.raises(ValidationError, match="side_views"):
+        manifest["version"] = 1
+        (tmp_path / "manifest.json").write_text(json.dumps(manifest))
+        TactileFieldDataset(tmp_path, "train", side_views=2)

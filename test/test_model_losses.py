@@ -1,0 +1,93 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Loss terms against hand-computed values, and the voxel-subset estimator against the full grid."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from tactile_field_ros.model.losses import (
+    LossWeights,
+    load_lpips,
+    photometric_loss,
+    soft_iou_loss,
+    total_loss,
+    volumetric_loss,
+    weighted_mse,
+)
+from tactile_field_ros.model.voxel_sampling import sample_voxels
+
+
+def test_weighted_mse_by_hand():
+    target = torch.tensor([0.0, 0.0, 0.0, 0.5, 0.9])
+    pred = torch.tensor([0.1, 0.0, 0.2, 0.4, 0.6])
+    contact = ((0.5 - 0.4) ** 2 + (0.9 - 0.6) ** 2) / 2
+    rest = (0.1 ** 2 + 0 + 0.2 ** 2) / 3
+    assert float(weighted_mse(pred, target, eps=0.01)) == pytest.approx(0.8 * contact + 0.2 * rest, rel=1e-6)
+    # no contact voxels at all: only the w2 term
+    assert float(weighted_mse(pred[:3], target[:3], eps=0.01)) == pytest.approx(0.2 * rest, rel=1e-6)
+
+
+def test_soft_iou_limits():
+    gt = torch.zeros(2, 1000)
+    gt[:, :300] = 0.8
+    taus = [0.1, 0.3, 0.5, 0.7]
+    assert float(soft_iou_loss(gt, gt, taus=taus, beta=500.0)) == pytest.approx(0.0, abs=1e-3)
+    disjoint = torch.zeros(2, 1000)
+    disjoint[:, 500:800] = 0.8
+    assert float(soft_iou_loss(disjoint, gt, taus=taus, beta=500.0)) == pytest.approx(1.0, abs=1e-3)
+    # half overlap at every threshold below 0.8: IoU = 150 / 450
+    half = torch.zeros(2, 1000)
+    half[:, 150:450] = 0.8
+    loss = float(soft_iou_loss(half, gt, taus=[0.1, 0.3, 0.5, 0.7], beta=500.0))
+    assert loss == pytest.approx(1 - 150 / 450, abs=1e-3)
+
+
+def test_soft_iou_is_differentiable():
+    pred = torch.full((1, 100), 0.3, requires_grad=True)
+    gt = torch.zeros(1, 100)
+    gt[:, :50] = 0.6
+    soft_iou_loss(pred, gt).backward()
+    assert pred.grad is not None and pred.grad[0, :50].mean() < 0 < pred.grad[0, 50:].mean()
+
+
+def test_importance_weighted_voxel_subset_estimates_full_grid_losses():
+    rng = np.random.default_rng(0)
+    shape = (30, 30, 30)
+    gt = np.zeros(shape, np.float32)
+    gt[10:16, 10:18, 8:14] = 0.01  # object
+    gt[10:12, 10:18, 8:14] = 0.7  # contact
+    pred = np.clip(gt + rng.normal(0, 0.05, shape), 0, None).astype(np.float32)
+    full = volumetric_loss(torch.from_numpy(pred.reshape(1, -1)), torch.from_numpy(gt.reshape(1, -1)),
+                           LossWeights(eps=0.005))
+    obj = np.flatnonzero(gt.reshape(-1) > 0)
+    estimates = {"wmse": [], "soft_iou": []}
+    for _ in range(40):
+        idx, w = sample_voxels(obj, gt.size, 4000, rng, object_fraction=0.5)
+        p_sub = torch.from_numpy(pred.reshape(-1)[idx][None])
+        g_sub = torch.from_numpy(gt.reshape(-1)[idx][None])
+        est = volumetric_loss(p_sub, g_sub, LossWeights(eps=0.005), torch.from_numpy(w[None]))
+        for k in estimates:
+            estimates[k].append(float(est[k]))
+    for k in estimates:
+        assert np.mean(estimates[k]) == pytest.approx(float(full[k]), rel=0.05), k
+
+
+def test_photometric_and_total_loss():
+    a, b = torch.zeros(2, 3, 4, 4), torch.full((2, 3, 4, 4), 0.5)
+    assert float(photometric_loss(a, b)) == pytest.approx(0.25)
+    calls = []
+
+    def fake_perceptual(x, y):
+        calls.append(x.shape)
+        return torch.ones(x.shape[0])
+
+    assert float(photometric_loss(a, b, perceptual=fake_perceptual, lpips_weight=2.0)) == pytest.approx(2.25)
+    assert calls == [torch.Size([2, 3, 4, 4])]
+    w = LossWeights()
+    assert float(total_loss(torch.tensor(2.0), torch.tensor(4.0), w)) == pytest.approx(0.25 * 2 + 0.5 * 4)
+    assert load_lpips(None) is None
+    with pytest.raises((ImportError, FileNotFoundError, ValueError)):
+        load_lpips("/nonexistent/lpips_vgg.safetensors")
