@@ -99,6 +99,7 @@ class LocalHost:
         self._queue: list[tuple[int, int, str, str, Any, Any]] = []
         self._seq = itertools.count()
         self._sources: list[Iterator[tuple[str, int, Any]]] = []
+        self._live_sources = 0
         self._sinks: list[Sink] = []
         self._subs: dict[str, list[_Subscription]] = {}
         self._topic_types: dict[str, str] = {}
@@ -121,11 +122,11 @@ class LocalHost:
         for attr, port in comp.inputs().items():
             topic = self.topic(port.topic)
             self._subs.setdefault(topic, []).append(_Subscription(comp, port, comp.handler(attr)))
-            self._topic_types.setdefault(topic, port.ros_type or registry.default_ros_type(port.msg_type))
+            self._topic_types.setdefault(topic, port.ros_type or registry.default_typename(port.msg_type))
             self._topic_qos.setdefault(topic, port.qos)
         for attr, port in comp.outputs().items():
             topic = self.topic(port.topic)
-            typename = port.ros_type or registry.default_ros_type(port.msg_type)
+            typename = port.ros_type or registry.default_typename(port.msg_type)
             self._topic_types[topic] = typename
             self._topic_qos[topic] = port.qos
             comp.connect(attr, self._publisher(comp, topic, typename))
@@ -144,6 +145,7 @@ class LocalHost:
         """Add a time-ordered stream of ``(topic, stamp_ns, payload)``; payload is core or RawMessage."""
         it = iter(messages)
         self._sources.append(it)
+        self._live_sources += 1
         self._pull(it)
 
     def add_sink(self, sink: Sink) -> None:
@@ -167,12 +169,13 @@ class LocalHost:
         try:
             topic, stamp, payload = next(source)
         except StopIteration:
+            self._live_sources -= 1
             return
         topic = self.topic(topic)
         if isinstance(payload, RawMessage):
             typename = payload.typename
         else:
-            typename = self._topic_types.get(topic) or registry.default_ros_type(type(payload))
+            typename = self._topic_types.get(topic) or registry.default_typename(type(payload))
         self._topic_types.setdefault(topic, typename)
         self._push(int(stamp), topic, typename, payload, origin=source)
 
@@ -193,7 +196,7 @@ class LocalHost:
     def run(self, *, until_ns: int | None = None, progress: Callable[[int], None] | None = None) -> HostStats:
         """Deliver queued messages in time order until the queue (and every source) is drained.
 
-        Timers only fire while there is other traffic (or up to ``until_ns``), so a run ends.
+        Timers fire while a source still has messages (or up to ``until_ns``), so a run ends.
         """
         self.start()
         timers_scheduled = False
@@ -202,11 +205,14 @@ class LocalHost:
             if until_ns is not None and when > until_ns:
                 heapq.heappush(self._queue, (when, next(self._seq), topic, typename, payload, origin))
                 break
+            is_timer = isinstance(origin, tuple) and bool(origin) and origin[0] == "timer"
+            if is_timer and self._live_sources == 0 and until_ns is None:
+                continue  # the traffic ended before this tick: the run is over for timers
             self.now_ns = max(self.now_ns, when)
             if not timers_scheduled:
                 self._schedule_timers(when)
                 timers_scheduled = True
-            if isinstance(origin, tuple) and origin and origin[0] == "timer":
+            if is_timer:
                 self._fire_timer(origin[1], until_ns)
                 continue
             if isinstance(origin, Iterator):
@@ -224,8 +230,7 @@ class LocalHost:
             self.stats.dropped[(comp.name, "<timer>", type(exc).__name__)] += 1
             log.warning("%s: timer failed at %d ns: %s: %s", comp.name, self.now_ns, type(exc).__name__, exc)
         period = int(round(comp.timer_period_s * 1e9))
-        more_traffic = any(not (isinstance(o, tuple) and o and o[0] == "timer") for *_, o in self._queue)
-        if more_traffic or (until_ns is not None and self.now_ns + period <= until_ns):
+        if self._live_sources > 0 or (until_ns is not None and self.now_ns + period <= until_ns):
             self._push(self.now_ns + period, "", "", None, origin=("timer", comp))
 
     def _deliver(self, topic: str, typename: str, stamp: int, payload: Any) -> None:
