@@ -93,7 +93,7 @@ def test_no_samples_and_empty_neighbourhoods():
 
 @pytest.mark.parametrize("seed", range(4))
 def test_bounded_path_with_many_samples_and_ties(monkeypatch, seed):
-    """The subsample lower-bound path (normally for >= 300k samples) on a small case, ties included."""
+    """The subsample lower-bound path (normally for >= 200k samples) on a small case, ties included."""
     monkeypatch.setattr(field_module, "_DIRECT_BELOW", 200)
     monkeypatch.setattr(field_module, "_CHUNK", 700)
     rng = np.random.default_rng(100 + seed)
