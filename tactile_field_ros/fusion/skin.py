@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from tactile_field_ros.sensors import gelsight_mini
 from tactile_field_ros.validation import ValidationError
 
-GELSIGHT_MINI_ROWS = 24
-GELSIGHT_MINI_COLS = 32
-GELSIGHT_MINI_WIDTH_M = 0.0186  # along the columns (x)
-GELSIGHT_MINI_HEIGHT_M = 0.0143  # along the rows (y)
+# One source for the Mini's numbers: the simulator, the estimator and fusion all read gelsight_mini.
+GELSIGHT_MINI_ROWS = gelsight_mini.GRID_ROWS
+GELSIGHT_MINI_COLS = gelsight_mini.GRID_COLS
+GELSIGHT_MINI_WIDTH_M = gelsight_mini.SENSING_WIDTH_M  # along the columns (x)
+GELSIGHT_MINI_HEIGHT_M = gelsight_mini.SENSING_HEIGHT_M  # along the rows (y)
 
 
 def skin_grid_points(
