@@ -51,6 +51,14 @@ class PoseBuffer:
     def __len__(self) -> int:
         return len(self._stamps)
 
+    def newest_stamp(self) -> int | None:
+        """Stamp of the newest buffered sample on the sensor clock (offset removed), None when empty.
+
+        A consumer joining a slower stream waits until this passes a frame's stamp, as tf2's message
+        filters do, because :meth:`at` never extrapolates.
+        """
+        return self._stamps[-1] - self.params.clock_offset_ns if self._stamps else None
+
     def insert(self, sample: PoseSample) -> None:
         """Add a sample (any order; a sample with an already buffered stamp replaces it)."""
         if not isinstance(sample, PoseSample):
