@@ -76,6 +76,9 @@ class CaptureConfig:
     press: PressConfig = field(default_factory=PressConfig)
     mocap: MocapConfig = field(default_factory=MocapConfig)
     topics: dict[str, str] = field(default_factory=lambda: dict(TOPICS))
+    #: Publish poses of lost bodies (tracking_valid False)? A real relay drops them (PoseStamped has no
+    #: validity flag), so dropouts show up as gaps; the NatNet packets always carry the flag.
+    publish_lost_poses: bool = False
 
     def __post_init__(self) -> None:
         for name in ("views", "image_width", "image_height", "gelsight_frames"):
@@ -278,6 +281,8 @@ def _mocap_events(plan: CapturePlan) -> Iterator[tuple[int, int, str, object]]:
         arrival = int(m.arrival_ns[k])
         stamp = int(m.stamp_ns[k])
         for b, body in enumerate(m.bodies):
+            if not (m.valid[b, k] or cfg.publish_lost_poses):
+                continue
             pose = Pose(m.positions[b, k], m.orientations[b, k])
             yield arrival, 4 + b, topics[b], PoseSample(stamp, cfg.mocap.frame_id, body.child_frame_id, pose,
                                                         bool(m.valid[b, k]))

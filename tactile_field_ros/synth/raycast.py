@@ -18,9 +18,11 @@ import numpy as np
 from tactile_field_ros.synth.sdf import Node
 
 #: Distance at which a ray counts as having reached the surface, metres.
-HIT_EPS = 2e-6
+HIT_EPS = 5e-6
 #: Steps shorter than this are rounded up so grazing rays still make progress (metres).
-MIN_STEP = 1e-6
+MIN_STEP = 5e-6
+#: A ray still marching after the last step, this close to a surface, counts as a (grazing) hit.
+GRAZE_EPS = 5e-5
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,9 @@ def trace_node(node: Node, origins: np.ndarray, dirs: np.ndarray, t0: np.ndarray
         t = t + np.maximum(dist * relax, MIN_STEP)
         keep = ~done & (t <= tmax)
         active, t, o, d, tmax = active[keep], t[keep], o[keep], d[keep], tmax[keep]
+    if active.size:  # rays skimming a surface (e.g. along a cut plane) that ran out of steps
+        graze = node.sdf(o + t[:, None] * d) < GRAZE_EPS
+        t_hit[active[graze]] = t[graze]
     return t_hit
 
 
