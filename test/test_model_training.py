@@ -150,3 +150,10 @@ def test_ddp_two_gloo_processes_end_with_identical_weights(toy_dir, tmp_path):
     init = TactileLRM(get_config(MICRO)).state_dict()
     assert all(torch.equal(final[k], r0[k]) for k in r0)
     assert not torch.equal(init["upsampler.weight"], r0["upsampler.weight"])
+
+
+def test_autocast_bfloat16_on_cpu_trains(toy_dir, tmp_path):
+    path = train(base_cfg(toy_dir, tmp_path, max_steps=2, amp=True))
+    model, _ = load_checkpoint(path)
+    assert all(torch.isfinite(p).all() for p in model.parameters())
+    assert all(p.dtype == torch.float32 for p in model.parameters())  # autocast keeps fp32 master weights
