@@ -106,6 +106,7 @@ class LocalHost:
         self._topic_qos: dict[str, str] = {}
         self._closed = False
         self._started = False
+        self._timers_scheduled = False
         names = [c.name for c in self.components]
         if len(set(names)) != len(names):
             raise ValueError(f"local host: node names must be unique, got {names}")
@@ -199,7 +200,9 @@ class LocalHost:
         Timers fire while a source still has messages (or up to ``until_ns``), so a run ends.
         """
         self.start()
-        timers_scheduled = False
+        if not self._timers_scheduled:
+            self._timers_scheduled = True
+            self._schedule_timers(self._queue[0][0] if self._queue else self.now_ns)
         while self._queue:
             when, _, topic, typename, payload, origin = heapq.heappop(self._queue)
             if until_ns is not None and when > until_ns:
@@ -209,9 +212,6 @@ class LocalHost:
             if is_timer and self._live_sources == 0 and until_ns is None:
                 continue  # the traffic ended before this tick: the run is over for timers
             self.now_ns = max(self.now_ns, when)
-            if not timers_scheduled:
-                self._schedule_timers(when)
-                timers_scheduled = True
             if is_timer:
                 self._fire_timer(origin[1], until_ns)
                 continue

@@ -99,16 +99,17 @@ def make_node(component_cls: type[Component], node_name: str | None = None) -> A
             self.dropped = 0
             self._pubs = []
             for attr, port in component_cls.outputs().items():
-                typename = port.ros_type or registry.default_ros_type(port.msg_type)
+                typename = port.ros_type or registry.default_typename(port.msg_type)
                 pub = self.create_publisher(msg_class(typename), port.topic, qos_profile(port.qos))
                 self._pubs.append(pub)
                 self.component.connect(attr, lambda m, p=pub, t=typename: p.publish(registry.to_msg(m, t)))
             for attr, port in component_cls.inputs().items():
-                typename = port.ros_type or registry.default_ros_type(port.msg_type)
+                typename = port.ros_type or registry.default_typename(port.msg_type)
                 self.create_subscription(msg_class(typename), port.topic,
                                          self._callback(attr, port, typename), qos_profile(port.qos))
-            if component_cls.timer_period_s:
-                self.create_timer(component_cls.timer_period_s,
+            period = self.component.timer_period_s  # may depend on parameters (a property)
+            if period:
+                self.create_timer(period,
                                   lambda: self.component.on_timer(self.get_clock().now().nanoseconds))
             self.component.on_start()
 

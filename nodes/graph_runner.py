@@ -1,0 +1,77 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Run a parameter-file graph in the local host, fed by recordings, recording what it publishes.
+
+``tactile-field run`` and ``tactile-field replay`` are thin wrappers around :func:`run_graph`.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from msg_adapters.recording.reader import open_recording
+from nodes.component import Component
+from nodes.graph import build_components
+from nodes.local_host import HostStats, LocalHost
+from nodes.recorder import RecorderSink
+from nodes.replay import replay_source
+
+
+@dataclass
+class GraphRun:
+    """The outcome of one run: the components (for their results) and what the host counted."""
+
+    components: list[Component]
+    stats: HostStats
+    record: Path | None
+
+
+def run_graph(
+    params_file: str | os.PathLike[str],
+    recordings: Iterable[str | os.PathLike[str]] = (),
+    *,
+    record: str | os.PathLike[str] | None = None,
+    record_topics: Iterable[str] | None = None,
+    only: list[str] | None = None,
+    overrides: dict[str, dict[str, Any]] | None = None,
+    components: list[Component] | None = None,
+    until_ns: int | None = None,
+    progress: bool = True,
+    overwrite: bool = False,
+) -> GraphRun:
+    """Build the graph of ``params_file`` (or use ``components``), replay ``recordings`` through it.
+
+    Every recording is opened first, so a missing or unreadable file fails before anything runs.
+    """
+    recs = [open_recording(p) for p in recordings]
+    comps = components if components is not None else build_components(params_file, overrides, only)
+    host = LocalHost(comps)
+    if record is not None:
+        host.add_sink(RecorderSink(record, topics=record_topics, qos_of=host.topic_qos, overwrite=overwrite))
+    total = sum(r.message_count() for r in recs)
+    for rec in recs:
+        host.add_source(replay_source(rec))
+    bar = tqdm(total=total or None, unit="msg", desc="replay", disable=not progress, leave=False)
+    try:
+        stats = host.run(until_ns=until_ns, progress=bar.update)
+    finally:
+        bar.close()
+        host.close()
+    return GraphRun(comps, host.stats if stats is None else stats, Path(record) if record else None)
+
+
+def format_stats(stats: HostStats) -> str:
+    """A short human summary of a run."""
+    lines = [f"delivered {sum(stats.delivered.values())} messages, published {sum(stats.published.values())}, "
+             f"dropped {stats.dropped_total}"]
+    for topic, n in sorted(stats.published.items()):
+        lines.append(f"  published {topic}: {n}")
+    for (node, topic, reason), n in sorted(stats.dropped.items()):
+        lines.append(f"  dropped by {node} on {topic}: {n} ({reason})")
+    return "\n".join(lines)
