@@ -83,3 +83,30 @@ def test_validation_errors(tmp_path):
         manifest["version"] = 1
         (tmp_path / "manifest.json").write_text(json.dumps(manifest))
         TactileFieldDataset(tmp_path, "train", side_views=2)
+
+
+def test_loader_cameras_reproduce_the_images_silhouettes(tmp_path):
+    # render the known ball through our renderer with the loader's network-frame cameras (source + side
+    # views) and compare with the silhouettes of the independently rendered images
+    import torch
+
+    from tactile_field_ros.model.camera import pixel_rays
+    from tactile_field_ros.model.renderer import render_rays
+
+    samples = toy_object_samples(1, views=5, image_size=24, grid=(8, 8, 8), seed=4, test_fraction=0.0)
+    write_dataset(tmp_path, samples, progress=False)
+    radius = samples[0].metadata["radius"]
+    item = TactileFieldDataset(tmp_path, "train", side_views=4, voxel_samples=8)[2]
+
+    def ball(p):
+        inside = p.norm(dim=-1) < radius
+        return torch.where(inside, torch.full(inside.shape, 500.0), torch.zeros(inside.shape)), \
+            torch.zeros(*inside.shape, 3)
+
+    for j in range(5):
+        o, d = pixel_rays(item["view_c2w"][j][None], item["view_intrinsics"][j][None], 24, 0, 0, 24)
+        out = render_rays(ball, o, d, 64, torch.ones(1, 3), deterministic=True)
+        rendered = out["opacity"].reshape(24, 24) > 0.5
+        seen = item["view_images"][j].min(0).values < 0.99
+        inter, union = (rendered & seen).sum().item(), (rendered | seen).sum().item()
+        assert union > 20 and inter / union > 0.9, (j, inter, union)
