@@ -41,13 +41,15 @@ def run_graph(
     only: list[str] | None = None,
     overrides: dict[str, dict[str, Any]] | None = None,
     components: list[Component] | None = None,
-    until_ns: int | None = None,
+    duration_ns: int | None = None,
     progress: bool = True,
     overwrite: bool = False,
 ) -> GraphRun:
     """Build the graph of ``params_file`` (or use ``components``), replay ``recordings`` through it.
 
     Every recording is opened first, so a missing or unreadable file fails before anything runs.
+    ``duration_ns`` bounds the run on the simulated clock, counted from the first recorded message
+    (or from 0 without recordings); without it the run ends when the recordings do.
     """
     recs = [open_recording(p) for p in recordings]
     comps = components if components is not None else build_components(params_file, overrides, only)
@@ -55,6 +57,8 @@ def run_graph(
     if record is not None:
         host.add_sink(RecorderSink(record, topics=record_topics, qos_of=host.topic_qos, overwrite=overwrite))
     total = sum(r.message_count() for r in recs)
+    starts = [r.time_range()[0] for r in recs if r.time_range() is not None]
+    until_ns = None if duration_ns is None else min(starts, default=0) + duration_ns
     for rec in recs:
         host.add_source(replay_source(rec))
     bar = tqdm(total=total or None, unit="msg", desc="replay", disable=not progress, leave=False)
