@@ -141,3 +141,10 @@ def test_recording_through_the_local_host_is_byte_identical(tmp_path):
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
     assert topics["/gelsight/image_raw"] + topics.get("gelsight/image_raw", 0) == 22
     assert any("kind" in m for m in meta.values())
+
+
+def test_parallel_workers_give_the_same_stream():
+    small = dict(views=3, image_width=24, image_height=18, gelsight_frames=44)
+    one = _digest(capture_stream(make_object("light", 6, "basket"), CaptureConfig(seed=5, workers=1, **small)))
+    two = _digest(capture_stream(make_object("light", 6, "basket"), CaptureConfig(seed=5, workers=2, **small)))
+    assert one == two

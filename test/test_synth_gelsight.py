@@ -14,6 +14,7 @@ from tactile_field_ros.synth.gelsight_sim import (
     FINE_ROWS,
     TactileImager,
     ball_height_map,
+    calibration_press,
     force_at,
     plane_for_force,
     pressure_at,
@@ -145,3 +146,14 @@ def test_heavy_object_takes_the_full_press_force_without_moving():
     for plan in plans:
         assert plan.forces.max() == pytest.approx(PRESS_FORCE_N, rel=0.05)
         assert plan.slides.max() == 0.0
+
+
+def test_calibration_press_images_encode_the_ball_geometry():
+    shallow = calibration_press(0.003, 0.0003)
+    deep = calibration_press(0.003, 0.0009)
+    ref = TactileImager().image(None, None).astype(int)
+    assert np.abs(deep.image.astype(int) - ref).sum() > np.abs(shallow.image.astype(int) - ref).sum()
+    assert deep.gel_compression.max() == pytest.approx(0.0009, rel=0.02)
+    assert deep.pressure.max() > shallow.pressure.max()
+    with pytest.raises(ValueError, match="depth"):
+        calibration_press(0.003, 0.004)

@@ -34,6 +34,7 @@ from tactile_field_ros.synth.camera_sweep import capture_views
 from tactile_field_ros.synth.gelsight_sim import GelSightConfig, TactileImager, skin_pressure
 from tactile_field_ros.synth.mocap_sim import MocapBody, MocapConfig, MocapStream, simulate_mocap
 from tactile_field_ros.synth.objects.base import SynthObject
+from tactile_field_ros.synth.parallel import ordered_map
 from tactile_field_ros.synth.press import PressConfig, PressPlan, plan_press, sample_press_points
 from tactile_field_ros.synth.render import RenderConfig, d435_intrinsics, render_view
 from tactile_field_ros.synth.tactile import GEL_STIFFNESS, MAX_PRESS_DEPTH_M, P_MAX, PRESS_FORCE_N
@@ -79,12 +80,16 @@ class CaptureConfig:
     #: Publish poses of lost bodies (tracking_valid False)? A real relay drops them (PoseStamped has no
     #: validity flag), so dropouts show up as gaps; the NatNet packets always carry the flag.
     publish_lost_poses: bool = False
+    #: Processes for press planning, renders and GelSight frames (1 = in-process). Results do not depend on it.
+    workers: int = 1
 
     def __post_init__(self) -> None:
         for name in ("views", "image_width", "image_height", "gelsight_frames"):
             value = getattr(self, name)
             if not isinstance(value, int | np.integer) or value <= 0:
                 raise ValueError(f"CaptureConfig.{name}: expected a positive integer, got {value!r}")
+        if not isinstance(self.workers, int) or self.workers < 1:
+            raise ValueError(f"CaptureConfig.workers: expected an integer >= 1, got {self.workers!r}")
         if self.seed < 0:
             raise ValueError(f"CaptureConfig.seed: must be >= 0, got {self.seed}")
         missing = set(TOPICS) - set(self.topics)
@@ -210,15 +215,19 @@ def plan_capture(obj: SynthObject, config: CaptureConfig | None = None) -> Captu
     starts: list[int] = []
     before: list[Pose] = []
     current_object = object_home
-    candidate = 0
-    while len(presses) < n_press and candidate < pts.shape[0]:
-        plan = plan_press(obj, pts[candidate], normals[candidate], int(parts[candidate]),
-                          float(rng.uniform(0, 2 * np.pi)), current_object, cfg.press)
-        candidate += 1
+    rolls = rng.uniform(0, 2 * np.pi, pts.shape[0])
+    # a press's physics is in the object frame; only the slide direction needs the (fixed) world rotation
+    candidates = ((pts[i], normals[i], int(parts[i]), float(rolls[i])) for i in range(pts.shape[0]))
+    planned = ordered_map(_plan_one, candidates, {"obj": obj, "home": object_home, "press": cfg.press}, cfg.workers)
+    for plan in planned:
+        if len(presses) >= n_press:
+            break
         if plan is None:
             continue
         first_pose = current_object @ plan.sensor_in_object(0)
         gel_traj.add(t - cfg.transfer_ns // 2, _backed_off(first_pose, 0.05))
+        if plan.slides.max() > 0.0:  # hold the object still until this press starts pushing it
+            object_traj.add(t, current_object)
         for k in range(fpp):
             obj_pose = _with_offset(current_object, plan.slides[k] * plan.slide_dir_world)
             gel_traj.add(t + k * GELSIGHT_PERIOD_NS, obj_pose @ plan.sensor_in_object(k))
@@ -232,6 +241,7 @@ def plan_capture(obj: SynthObject, config: CaptureConfig | None = None) -> Captu
         t_end_press = t + (fpp - 1) * GELSIGHT_PERIOD_NS
         gel_traj.add(t_end_press + cfg.transfer_ns // 2, _backed_off(last_pose, 0.05))
         t = t_end_press + GELSIGHT_PERIOD_NS + cfg.transfer_ns
+    planned.close()
     if len(presses) < n_press:
         raise RuntimeError(f"plan_capture: only {len(presses)} of {n_press} presses reach {obj.name}")
     end_ns = t + 500_000_000
@@ -246,31 +256,54 @@ def plan_capture(obj: SynthObject, config: CaptureConfig | None = None) -> Captu
                        gel_traj, object_traj, mocap, end_ns)
 
 
+def _plan_one(state: dict, item: tuple[np.ndarray, np.ndarray, int, float]) -> PressPlan | None:
+    point, normal, part, roll = item
+    return plan_press(state["obj"], point, normal, part, roll, state["home"], state["press"])
+
+
+def _render_one(state: dict, index: int) -> np.ndarray:
+    cfg: CaptureConfig = state["cfg"]
+    # the object does not move during the sweep: it is at home
+    return render_view(state["obj"], state["intr"], state["views"][index], state["home"], cfg.render,
+                       cfg.rng(1000 + index)).rgb
+
+
+def _press_frames(state: dict, item: tuple[int, PressPlan]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Tactile images and 24x32 truth of every frame of one press (its own seeded noise stream)."""
+    index, plan = item
+    cfg: CaptureConfig = state["cfg"]
+    imager = state.get("imager")
+    if imager is None:
+        imager = state["imager"] = TactileImager(cfg.gelsight)
+    rng = cfg.rng(10_000 + index)
+    frames = []
+    for k in range(cfg.press.frames_per_press):
+        fine = plan.fine_pressure(k)
+        touching = bool(np.any(fine > 0))
+        image = imager.image(fine / cfg.gelsight.gel_stiffness if touching else None, rng)
+        frames.append((image, skin_pressure(fine, cfg.gelsight.p_max)))
+    return frames
+
+
 def _camera_events(plan: CapturePlan) -> Iterator[tuple[int, int, str, object]]:
     cfg = plan.config
-    for i, (stamp, pose) in enumerate(zip(plan.view_stamps, plan.view_poses)):
-        # the object does not move during the sweep: it is at home
-        result = render_view(plan.obj, plan.intrinsics, pose, plan.object_home, cfg.render, cfg.rng(1000 + i))
-        yield stamp, 0, cfg.topics["image"], ImageFrame(stamp, CAMERA_FRAME, "rgb8", result.rgb)
-        info = plan.intrinsics
+    info = plan.intrinsics
+    state = {"obj": plan.obj, "intr": info, "views": plan.view_poses, "home": plan.object_home, "cfg": cfg}
+    images = ordered_map(_render_one, range(len(plan.view_poses)), state, cfg.workers)
+    for stamp, rgb in zip(plan.view_stamps, images):
+        yield stamp, 0, cfg.topics["image"], ImageFrame(stamp, CAMERA_FRAME, "rgb8", rgb)
         yield stamp, 1, cfg.topics["camera_info"], CameraIntrinsics(stamp, CAMERA_FRAME, info.width, info.height,
                                                                     info.k, info.distortion_model, info.d)
 
 
 def _gelsight_events(plan: CapturePlan) -> Iterator[tuple[int, int, str, object]]:
     cfg = plan.config
-    imager = TactileImager(cfg.gelsight)
-    rng = cfg.rng(4)
-    for press, (start, p) in enumerate(zip(plan.press_starts, plan.presses)):
-        del press
-        for k in range(cfg.press.frames_per_press):
+    frames = ordered_map(_press_frames, enumerate(plan.presses), {"cfg": cfg}, cfg.workers)
+    for start, press_frames in zip(plan.press_starts, frames):
+        for k, (image, pressure) in enumerate(press_frames):
             stamp = start + k * GELSIGHT_PERIOD_NS
-            fine = p.fine_pressure(k)
-            touching = bool(np.any(fine > 0))
-            image = imager.image(fine / cfg.gelsight.gel_stiffness if touching else None, rng)
             yield stamp, 2, cfg.topics["gelsight_image"], ImageFrame(stamp, mini.SKIN_FRAME, "rgb8", image)
-            yield stamp, 3, cfg.topics["pressure_truth"], PressureMap(stamp, mini.SKIN_FRAME,
-                                                                      skin_pressure(fine, cfg.gelsight.p_max))
+            yield stamp, 3, cfg.topics["pressure_truth"], PressureMap(stamp, mini.SKIN_FRAME, pressure)
 
 
 def _mocap_events(plan: CapturePlan) -> Iterator[tuple[int, int, str, object]]:

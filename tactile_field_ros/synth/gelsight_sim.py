@@ -157,6 +157,8 @@ class TactileImager:
                     cv2.circle(mask, centre, int(round(c.marker_radius_px)), 1.0, -1, lineType=cv2.LINE_AA)
             bg *= (1.0 - 0.7 * mask)[:, :, None]
         self.background = bg
+        bank_rng = np.random.default_rng(0x6E015E)
+        self._noise_bank = bank_rng.standard_normal((2 * h, 2 * w, 3), dtype=np.float32) * np.float32(c.noise_std)
         self.px_x = mini.SENSING_WIDTH_M / w
         self.px_y = mini.SENSING_HEIGHT_M / h
 
@@ -177,7 +179,10 @@ class TactileImager:
                 lx, ly, lz = self.lights[ch]
                 img[:, :, ch] += self.cfg.shading_gain * (nx * lx + ny * ly + nz * lz + lz)
         if rng is not None and self.cfg.noise_std > 0:
-            img += rng.standard_normal(img.shape, dtype=np.float32) * np.float32(self.cfg.noise_std)
+            # a window at a random offset into a 2x-size bank of Gaussian noise: independent-looking noise
+            # per frame for a tenth of the cost of fresh draws (the GelSight stream is 7,000 frames)
+            dy, dx = rng.integers(0, mini.IMAGE_HEIGHT), rng.integers(0, mini.IMAGE_WIDTH)
+            img += self._noise_bank[dy:dy + mini.IMAGE_HEIGHT, dx:dx + mini.IMAGE_WIDTH]
         return np.clip(np.rint(img), 0, 255).astype(np.uint8)
 
 
@@ -194,3 +199,29 @@ def ball_height_map(radius: float, depth: float, centre_xy: tuple[float, float] 
     k = np.where(inside, effective_stiffness(1e11), 0.0)
     return HeightMap(h.reshape(FINE_ROWS, FINE_COLS), k.reshape(FINE_ROWS, FINE_COLS),
                      np.where(inside, 0, -1).reshape(FINE_ROWS, FINE_COLS))
+
+
+@dataclass(frozen=True)
+class CalibrationFrame:
+    """A calibration press: the tactile image with the ground truth it was made from."""
+
+    image: np.ndarray  # rgb8 (240, 320, 3)
+    gel_compression: np.ndarray  # fine grid, metres
+    pressure: np.ndarray  # 24x32 normalized
+    height: HeightMap
+
+
+def calibration_press(radius: float, depth: float, centre_xy: tuple[float, float] = (0.0, 0.0),
+                      cfg: GelSightConfig | None = None, rng: np.random.Generator | None = None) -> CalibrationFrame:
+    """Press a rigid ball of ``radius`` ``depth`` metres into the gel, as real GelSight calibration does.
+
+    The reference (no-contact) frame is ``TactileImager(cfg).image(None, rng)``.
+    """
+    if not 0.0 < depth < radius:
+        raise ValueError(f"calibration_press: depth must lie in (0, radius={radius}), got {depth}")
+    cfg = cfg or GelSightConfig()
+    hmap = ball_height_map(radius, depth, centre_xy)
+    fine = pressure_at(hmap, 0.0)
+    compression = fine / cfg.gel_stiffness
+    return CalibrationFrame(TactileImager(cfg).image(compression, rng), compression, skin_pressure(fine, cfg.p_max),
+                            hmap)

@@ -18,7 +18,7 @@ import numpy as np
 
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.synth.objects.base import SynthObject
-from tactile_field_ros.synth.sdf import sdf_normals
+from tactile_field_ros.synth.sdf import rows_times, sdf_normals
 from tactile_field_ros.synth.tactile import Material
 from tactile_field_ros.types import CameraIntrinsics
 
@@ -100,19 +100,22 @@ def shade_parts(obj: SynthObject, points: np.ndarray, part: np.ndarray, light_ob
     return rgb
 
 
-def _background(origins_w: np.ndarray, dirs_w: np.ndarray, light_w: np.ndarray, cfg: RenderConfig) -> np.ndarray:
-    n = dirs_w.shape[0]
+def _background(eye_w: np.ndarray, dirs_w: np.ndarray, light_w: np.ndarray, cfg: RenderConfig) -> np.ndarray:
+    """Colour of rays that miss the object: the table plane z = 0 below the horizon, a backdrop above."""
     sky = 0.78 + 0.12 * np.clip(dirs_w[:, 2], -1.0, 1.0)
     rgb = np.stack([sky * 0.93, sky * 0.95, sky], axis=1)
-    if cfg.background == "plain" or n == 0:
+    if cfg.background == "plain" or dirs_w.shape[0] == 0 or eye_w[2] <= 0.0:
         return rgb
-    down = dirs_w[:, 2] < -1e-6
-    t = np.where(down, -origins_w[:, 2] / np.where(down, dirs_w[:, 2], -1.0), np.inf)
-    on_table = down & (t < 20.0)
-    pts = origins_w[on_table] + t[on_table, None] * dirs_w[on_table]
-    checker = ((np.floor(pts[:, 0] / 0.05) + np.floor(pts[:, 1] / 0.05)) % 2)
-    base = np.array([0.62, 0.5, 0.38]) * (0.85 + 0.15 * checker)[:, None]
-    rgb[on_table] = base * (cfg.ambient + cfg.diffuse * max(light_w[2], 0.0))
+    on_table = np.flatnonzero(dirs_w[:, 2] < -1e-3)
+    d = dirs_w[on_table]
+    t = -eye_w[2] / d[:, 2]
+    near = t < 20.0
+    on_table, d, t = on_table[near], d[near], t[near]
+    x = eye_w[0] + t * d[:, 0]
+    y = eye_w[1] + t * d[:, 1]
+    checker = (np.floor(x / 0.05) + np.floor(y / 0.05)) % 2
+    shade = cfg.ambient + cfg.diffuse * max(light_w[2], 0.0)
+    rgb[on_table] = np.array([0.62, 0.5, 0.38]) * ((0.85 + 0.15 * checker) * shade)[:, None]
     return rgb
 
 
@@ -126,7 +129,7 @@ def render_view(obj: SynthObject, intr: CameraIntrinsics, camera_in_world: Pose,
     dirs_cam = pixel_rays(intr)
     cam_in_obj = object_in_world.inverse() @ camera_in_world
     r_co = cam_in_obj.rotation.as_matrix()
-    dirs_obj = dirs_cam @ r_co.T
+    dirs_obj = rows_times(dirs_cam, r_co.T)
     hits = obj.raycast(cam_in_obj.position, dirs_obj)
     hit = hits.hit
     light_w = np.asarray(cfg.light_dir_world, dtype=np.float64)
@@ -138,8 +141,8 @@ def render_view(obj: SynthObject, intr: CameraIntrinsics, camera_in_world: Pose,
         rgb[hit] = shade_parts(obj, pts, hits.part[hit], light_obj, cfg.ambient, cfg.diffuse)
     miss = ~hit
     r_cw = camera_in_world.rotation.as_matrix()
-    dirs_w = dirs_cam[miss] @ r_cw.T
-    rgb[miss] = _background(np.broadcast_to(camera_in_world.position, dirs_w.shape), dirs_w, light_w, cfg)
+    dirs_w = rows_times(dirs_cam[miss], r_cw.T)
+    rgb[miss] = _background(camera_in_world.position, dirs_w, light_w, cfg)
     img = rgb.reshape(intr.height, intr.width, 3) * 255.0
     if rng is not None and cfg.noise_std > 0:
         img = img + rng.standard_normal(img.shape, dtype=np.float32) * np.float32(cfg.noise_std)

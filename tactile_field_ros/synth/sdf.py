@@ -21,6 +21,17 @@ def _norm(v: np.ndarray) -> np.ndarray:
     return np.sqrt(np.einsum("ij,ij->i", v, v))
 
 
+def rows_times(p: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """``p @ m`` for (N, 3) rows and a 3x3 matrix.
+
+    Multi-threaded BLAS is ~10x slower than plain column arithmetic on tall, 3-wide products (thread
+    start-up dominates), so large inputs take the column route; small ones keep the BLAS call.
+    """
+    if p.shape[0] < 4096:
+        return p @ m
+    return p[:, 0:1] * m[0] + p[:, 1:2] * m[1] + p[:, 2:3] * m[2]
+
+
 class Node:
     """An SDF node: ``sdf(points)`` gives (N,) distances; ``bound()`` a bounding sphere (centre, radius)."""
 
@@ -228,7 +239,7 @@ class Placed(Node):
         self._bound = (self.rotation @ c + self.translation, r)
 
     def sdf(self, p: np.ndarray) -> np.ndarray:  # noqa: D102
-        return self.child.sdf((p - self.translation) @ self.rotation)
+        return self.child.sdf(rows_times(p - self.translation, self.rotation))
 
     def bound(self) -> tuple[np.ndarray, float]:  # noqa: D102
         return self._bound
