@@ -1,0 +1,126 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Fuse a capture recording into its ground-truth tactile field (paper §III-A), without ROS.
+
+The recording is replayed through the same two nodes a workstation runs (``gelsight`` for
+pressure estimation, ``tactile_fusion`` for pose sync and eq. 5), in the local host, so the
+result is what the live graph would publish. The geometry density sigma comes from a
+density-grid file (e.g. exported from a NeRF) or, for recordings of the built-in synthetic
+world, from the object the recording's metadata names.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from msg_adapters.recording.reader import open_recording
+from nodes.gelsight import GelSightNode, GelSightParams
+from nodes.graph_runner import run_graph
+from nodes.local_host import HostStats
+from nodes.tactile_fusion import FusionParams, TactileFusionNode
+from tactile_field_ros.field_io import save_field
+from tactile_field_ros.fusion import GroundTruthField, load_density_grid, unit_cube_transform
+from tactile_field_ros.validation import ValidationError
+
+OBJECT_METADATA = "tactile_field_ros"
+
+
+def recording_metadata(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """The capture's own metadata record (JSON values decoded), or {} for foreign recordings."""
+    raw = open_recording(path).metadata().get(OBJECT_METADATA, {})
+    out: dict[str, Any] = {}
+    for key, value in raw.items():
+        try:
+            out[key] = json.loads(value)
+        except (TypeError, ValueError):
+            out[key] = value
+    return out
+
+
+def synthetic_density(meta: dict[str, Any], grid_size: int) -> tuple[Any, tuple[np.ndarray, np.ndarray]]:
+    """Sigma and the object's box for a recording of the synthetic world.
+
+    A NeRF's density is band-limited: a 1 mm leaf still occupies the voxels it crosses. So sigma here
+    is positive within half a voxel diagonal of the surface, not only strictly inside it; otherwise
+    thin foliage would fall between voxel centres and vanish from the field.
+    """
+    if meta.get("world") != "tactile_field_ros.synth":
+        raise ValidationError("recording: not from the synthetic world; give a density grid file (--density)")
+    from tactile_field_ros.synth.objects import make_object
+
+    obj = make_object(meta["kind"], int(meta["seed"]), meta.get("design"))
+    lo, hi = np.asarray(meta["bbox_min_m"], float), np.asarray(meta["bbox_max_m"], float)
+    voxel = 2.0 / unit_cube_transform(lo, hi).scale / grid_size
+    reach = 0.5 * np.sqrt(3.0) * voxel
+
+    def sigma(points: np.ndarray) -> np.ndarray:
+        return np.clip((reach - obj.sdf(points)) / reach, 0.0, 1.0)
+
+    return sigma, (lo, hi)
+
+
+@dataclass
+class FuseResult:
+    """A fused field with the nodes that made it and what the host counted."""
+
+    field: GroundTruthField
+    fusion: TactileFusionNode
+    gelsight: GelSightNode
+    stats: HostStats
+    metadata: dict[str, Any]
+
+
+def fuse_recording(
+    recording: str | os.PathLike[str],
+    *,
+    calibration: str | None = None,
+    estimator: str = "classical",
+    weights: str | None = None,
+    density_file: str | None = None,
+    grid_size: int = 100,
+    fusion_overrides: dict[str, Any] | None = None,
+    progress: bool = True,
+) -> FuseResult:
+    """Replay ``recording`` through gelsight + tactile_fusion and return the ground-truth field."""
+    meta = recording_metadata(recording)
+    gel = GelSightNode(GelSightParams(estimator=estimator, calibration_file=calibration or "",
+                                      weights_file=weights or ""))
+    fusion_values = {"grid_size": grid_size}
+    mocap = meta.get("mocap", {})
+    if "clock_offset_ns" in mocap:
+        fusion_values["clock_offset_ns"] = int(mocap["clock_offset_ns"])
+    fusion_values.update(fusion_overrides or {})
+    if density_file:
+        fusion = TactileFusionNode(FusionParams(density_file=density_file, **fusion_values))
+        density = load_density_grid(density_file)
+        fusion.bbox = density.occupied_bounds(fusion.params.density_threshold)
+    else:
+        sigma, bbox = synthetic_density(meta, grid_size)
+        fusion = TactileFusionNode(FusionParams(**fusion_values), sigma=sigma, bbox=bbox)
+    run = run_graph("", [recording], components=[gel, fusion], progress=progress)
+    if fusion.result is None:
+        raise ValidationError(f"{recording}: no contact frame could be fused "
+                              f"(dropped: {dict(fusion.frames_dropped)}, host: {run.stats.dropped_total} messages)")
+    return FuseResult(fusion.result, fusion, gel, run.stats, meta)
+
+
+def save_fused_field(result: FuseResult, out: str | os.PathLike[str], *, picture: bool = True) -> Path:
+    """Write the field file (normalized grid + transform + object metadata) and a PNG next to it."""
+    out = Path(out)
+    meta = {**result.field.metadata, "frames_fused": result.fusion.frames_fused,
+            "frames_dropped": dict(result.fusion.frames_dropped)}
+    for key in ("name", "kind", "design", "seed", "bbox_min_m", "bbox_max_m"):
+        if key in result.metadata:
+            meta[key] = result.metadata[key]
+    path = save_field(out, result.field.grid, meta)
+    if picture:
+        from tactile_field_ros.evaluation.plots import plot_field
+
+        plot_field(result.field.grid, path.with_suffix(".png"), title=f"S(x): {meta.get('name', path.stem)}")
+    return path
