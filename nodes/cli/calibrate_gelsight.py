@@ -1,0 +1,95 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""``tactile-field calibrate-gelsight``: build the classical estimator's calibration from ball presses.
+
+From a recording: ``tactile-field calibrate-gelsight CALIB.mcap --out gelsight.safetensors``. The
+recording holds the session on ``gelsight/image_raw``; its metadata entry ``gelsight_calibration``
+(or the command-line options) gives the ball radius, P_max, how many leading frames are no-contact
+reference frames, and the load-cell force of each press frame by stamp. Without a real rig,
+``--synthetic-ball CALIB.mcap`` first records a simulated session of that shape.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``calibrate-gelsight`` subcommand."""
+    p = subparsers.add_parser(
+        "calibrate-gelsight", help="fit the GelSight gradient table and gel modulus from ball presses",
+        description="Fit a GelSight calibration (reference frame, colour->gradient table, Winkler modulus, P_max) "
+                    "from a recording of ball presses, written as one .safetensors file. With --synthetic-ball, "
+                    "first record a simulated ball-press session to that path.")
+    p.add_argument("recording", nargs="?", help="calibration recording (.mcap); not needed with --synthetic-ball")
+    p.add_argument("--out", type=Path, help="calibration file to write (.safetensors)")
+    p.add_argument("--synthetic-ball", type=Path, metavar="MCAP",
+                   help="record a simulated ball-press session to MCAP and calibrate from it")
+    p.add_argument("--presses", type=int, default=40, help="presses in the synthetic session (default 40)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the synthetic session (default 0)")
+    p.add_argument("--ball-radius", type=float, help="ball radius in metres (default: recording metadata; "
+                                                     "synthetic 0.0025)")
+    p.add_argument("--p-max", type=float, help="P_max in Pa (default: recording metadata)")
+    p.add_argument("--reference-frames", type=int, help="leading no-contact frames (default: recording metadata)")
+    p.add_argument("--modulus", type=float, help="gel Winkler modulus Pa/m, if the recording has no forces")
+    p.add_argument("--image-topic", default="gelsight/image_raw", help="image topic (default gelsight/image_raw)")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing synthetic recording")
+    p.set_defaults(func=run)
+
+
+def _write_synthetic(args: argparse.Namespace) -> Path:
+    from nodes.capture import record_stream
+    from tactile_field_ros.sensors.calibration_data import (
+        METADATA_KEY,
+        BallPressConfig,
+        ball_press_frames,
+        calibration_stream,
+        session_metadata,
+    )
+    from tactile_field_ros.synth.gelsight_sim import GelSightConfig
+
+    radius = args.ball_radius if args.ball_radius is not None else BallPressConfig.ball_radius_m
+    cfg = BallPressConfig(ball_radius_m=radius, presses=args.presses, seed=args.seed)
+    gel = GelSightConfig()
+    frames = ball_press_frames(cfg, gel)
+    record_stream(calibration_stream(frames), args.synthetic_ball,
+                  {METADATA_KEY: session_metadata(cfg, frames, gel.p_max)}, overwrite=args.overwrite)
+    print(f"wrote {args.synthetic_ball} ({len(frames)} frames, {cfg.presses} presses)")
+    return Path(args.synthetic_ball)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Record (optionally), read, fit, save; print the fit report. Exit 0 on success."""
+    from nodes.cli._gelsight_io import read_frames, recording_metadata
+    from tactile_field_ros.sensors.calibration import fit_calibration
+    from tactile_field_ros.sensors.calibration_data import METADATA_KEY
+
+    if args.synthetic_ball is None and args.recording is None:
+        raise ValueError("give a calibration RECORDING or --synthetic-ball MCAP")
+    if args.synthetic_ball is not None and args.recording is not None:
+        raise ValueError("give either a RECORDING or --synthetic-ball, not both")
+    if args.out is None:
+        raise ValueError("--out: the calibration file to write is required")
+    path = _write_synthetic(args) if args.synthetic_ball is not None else Path(args.recording)
+    meta = recording_metadata(path, METADATA_KEY) or {}
+    radius = args.ball_radius if args.ball_radius is not None else meta.get("ball_radius_m")
+    p_max = args.p_max if args.p_max is not None else meta.get("p_max_pa")
+    n_ref = args.reference_frames if args.reference_frames is not None else meta.get("reference_frames")
+    for name, value in (("--ball-radius", radius), ("--p-max", p_max), ("--reference-frames", n_ref)):
+        if value is None:
+            raise ValueError(f"{name}: not in the recording's {METADATA_KEY!r} metadata; give it on the command line")
+    stamps, frames, _ = read_frames(path, args.image_topic)
+    n_ref = int(n_ref)
+    if not 0 < n_ref < len(frames):
+        raise ValueError(f"--reference-frames: {n_ref} leaves no press frames of the {len(frames)} recorded")
+    forces_by_stamp = {int(k): float(v) for k, v in meta.get("press_forces_n", {}).items()}
+    press_idx = [i for i in range(n_ref, len(frames)) if not forces_by_stamp or stamps[i] in forces_by_stamp]
+    forces = [forces_by_stamp[stamps[i]] for i in press_idx] if forces_by_stamp else None
+    calib = fit_calibration(frames[:n_ref], frames[press_idx], float(radius), float(p_max), forces, args.modulus)
+    calib.save(args.out)
+    summary = {k: v for k, v in calib.report.items() if not isinstance(v, list)}
+    print(json.dumps(summary, indent=2, sort_keys=True))
+    print(f"wrote {args.out}")
+    return 0
