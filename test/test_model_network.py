@@ -151,3 +151,20 @@ def test_config_validation_names_the_field():
     with pytest.raises(ValidationError, match="unknown preset"):
         get_config("huge")
     assert PRESETS["small"].to_dict() == ModelConfig.from_dict(PRESETS["small"].to_dict()).to_dict()
+
+
+def test_projected_plane_decoding_equals_concatenated_features():
+    from tactile_field_ros.model.triplane import decode_points, sample_triplane
+
+    torch.manual_seed(2)
+    m = TactileLRM(MICRO)
+    for p in m.synthesizer.parameters():
+        torch.nn.init.normal_(p, std=0.5)
+    planes = torch.randn(2, 3, 8, 8, 8, requires_grad=True)
+    pts = torch.rand(2, 300, 3) * 2.2 - 1.1  # some outside the box: zero padding in both
+    raw_ref, rgb_ref = m.synthesizer.decoder(sample_triplane(planes, pts))
+    raw, rgb = decode_points(m.synthesizer.decoder, planes, pts)
+    assert torch.allclose(raw, raw_ref, atol=1e-5) and torch.allclose(rgb, rgb_ref, atol=1e-6)
+    g_ref = torch.autograd.grad(raw_ref.sum() + rgb_ref.sum(), planes)[0]
+    g = torch.autograd.grad(raw.sum() + rgb.sum(), planes)[0]
+    assert torch.allclose(g, g_ref, atol=1e-4)

@@ -19,7 +19,7 @@ from tactile_field_ros.model.camera import CameraEmbedder, pixel_rays
 from tactile_field_ros.model.config import ModelConfig, get_config
 from tactile_field_ros.model.renderer import render_rays
 from tactile_field_ros.model.transformer import TriplaneTransformer
-from tactile_field_ros.model.triplane import Synthesizer, raw_sigma_on_grid, sample_triplane
+from tactile_field_ros.model.triplane import Synthesizer, decode_points, raw_sigma_on_grid
 from tactile_field_ros.model.vit import ImageEncoder
 
 
@@ -71,12 +71,12 @@ class TactileLRM(nn.Module):
 
     def density_and_color(self, planes: torch.Tensor, points: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Density sigma (N, M) = gamma * S and rgb (N, M, 3) at points (N, M, 3) of the network frame."""
-        raw, rgb = self.synthesizer.decoder(sample_triplane(planes, points))
+        raw, rgb = decode_points(self.synthesizer.decoder, planes, points)
         return self._activate(raw), rgb
 
     def tactile_field(self, planes: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
         """Predicted tactile field S(x) = sigma(x) / gamma (paper eq. 7) at points (N, M, 3); 0 outside the box."""
-        raw = self.synthesizer.decoder.raw_sigma(sample_triplane(planes, points))
+        raw, _ = decode_points(self.synthesizer.decoder, planes, points, sigma_only=True)
         field = self._activate(raw) / self.config.gamma
         inside = (points.abs() <= 1.0).all(-1)
         return torch.where(inside, field, torch.zeros_like(field))

@@ -54,6 +54,33 @@ class OSGDecoder(nn.Module):
         return F.linear(h, last.weight[:1], last.bias[:1])[..., 0]
 
 
+def decode_points(decoder: OSGDecoder, planes: torch.Tensor, points: torch.Tensor, sigma_only: bool = False
+                  ) -> tuple[torch.Tensor, torch.Tensor | None]:
+    """Same result as ``decoder(sample_triplane(planes, points))``, computed in a cheaper order.
+
+    The first decoder layer is linear and bilinear sampling is linear, so W0 [f_xy; f_xz; f_zy] equals the
+    sum of the three planes first projected by their blocks of W0 and then sampled. That skips the
+    (N, M, 3C) concatenation (a large copy in forward and backward) and the widest matmul.
+    Returns raw sigma (N, M) and rgb (N, M, 3) (None when ``sigma_only``).
+    """
+    n, _, c, h, w = planes.shape
+    first: nn.Linear = decoder.net[0]
+    hid = first.out_features
+    w_planes = first.weight.reshape(hid, 3, c).permute(1, 0, 2)  # (3, hid, C)
+    proj = torch.einsum("npchw,pkc->npkhw", planes, w_planes.to(planes.dtype)).reshape(n * 3, hid, h, w)
+    x, y, z = points.unbind(-1)
+    coords = torch.stack([torch.stack([x, y], -1), torch.stack([x, z], -1), torch.stack([z, y], -1)], dim=1)
+    feats = F.grid_sample(proj, coords.reshape(n * 3, 1, -1, 2).to(proj.dtype), mode="bilinear",
+                          padding_mode="zeros", align_corners=False)
+    hidden = feats.reshape(n, 3, hid, -1).sum(1).transpose(1, 2) + first.bias  # (N, M, hid)
+    z_ = decoder.net[1:-1](hidden)
+    last: nn.Linear = decoder.net[-1]
+    if sigma_only:
+        return F.linear(z_, last.weight[:1], last.bias[:1])[..., 0], None
+    out = last(z_)
+    return out[..., 0], torch.sigmoid(out[..., 1:]) * 1.002 - 0.001
+
+
 def raw_sigma_on_grid(decoder: OSGDecoder, planes: torch.Tensor, shape: tuple[int, int, int],
                       slab: int = 2) -> torch.Tensor:
     """Raw sigma (D, H, W) on the regular grid of voxel centres over [-1, 1]^3, for one object (planes[0]).
