@@ -1,0 +1,101 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""mocap_relay: a real Motive capture decodes to the published pose; simulated packets over loopback UDP."""
+
+from __future__ import annotations
+
+import json
+import socket
+
+import numpy as np
+import pytest
+
+from msg_adapters import registry
+from nodes.local_host import LocalHost
+from nodes.mocap_relay import MocapRelayNode, MocapRelayParams, parse_bodies
+from tactile_field_ros.geometry import Pose
+from tactile_field_ros.synth.mocap_sim import MocapBody, MocapConfig, simulate_mocap
+from tactile_field_ros.synth.natnet import mocap_packets
+from tactile_field_ros.synth.trajectory import Trajectory
+from tactile_field_ros.types import ValidationError
+
+
+class Collect:
+    def __init__(self) -> None:
+        self.items: list[tuple[str, str, int, object]] = []
+
+    def wants(self, topic: str) -> bool:
+        return True
+
+    def write(self, topic: str, typename: str, stamp: int, payload: object) -> None:
+        self.items.append((topic, typename, stamp, payload))
+
+    def close(self) -> None:
+        pass
+
+
+def free_udp_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_motive_capture_is_relayed_with_its_pose_and_stamp(external_dir) -> None:
+    base = external_dir / "natnet" / "python_natnet"
+    expected = json.loads((external_dir / "natnet" / "expected.json").read_text())
+    body = expected["python_natnet"]["files"]["mocapframe_packet_v3.bin"]["expected"]["rigid_bodies"][0]
+    relay = MocapRelayNode(MocapRelayParams(bodies=[f"{body['id']}:gelsight"], stamp_source="natnet"))
+    host = LocalHost([relay])
+    sink = Collect()
+    host.add_sink(sink)
+    relay.handle_packet((base / "mocapframe_packet_v3.bin").read_bytes(), receive_ns=0)
+    relay.handle_packet((base / "serverinfo_packet_v3.bin").read_bytes(), receive_ns=0)  # not a frame: ignored
+    relay.handle_packet(b"\x07\x00\x10\x00truncated", receive_ns=0)  # a broken frame: counted, dropped
+    host.run()
+    host.close()
+    poses = [p for t, _, _, p in sink.items if t == "mocap/gelsight/pose"]
+    assert len(poses) == 1
+    q = np.asarray(body["orientation_xyzw"])
+    assert Pose(np.asarray(body["position"]), q / np.linalg.norm(q)).approx_equal(poses[0].pose, atol=1e-6)
+    assert poses[0].stamp == round(1356.1166666666666 * 1e9)
+    assert relay.counts["frames"] == 1 and relay.counts["undecodable"] == 1 and relay.counts["message_1"] == 1
+    tf = [(ty, p) for t, ty, _, p in sink.items if t == "/tf"]
+    assert tf[0][0] == "tf2_msgs/msg/TFMessage"
+    msg = registry.decode(registry.encode(tf[0][1], tf[0][0]), tf[0][0], type(poses[0]))
+    assert msg[0].child_frame_id == "gelsight"
+
+
+def test_simulated_stream_over_loopback_udp_reaches_the_pose_topics() -> None:
+    traj = Trajectory()
+    traj.add(0, Pose(np.zeros(3), [0, 0, 0, 1]))
+    traj.add(100_000_000, Pose(np.array([0.1, 0.0, 0.0]), [0, 0, 0, 1]))
+    bodies = [MocapBody(1, "camera", "camera_link", traj), MocapBody(2, "gelsight", "gelsight_skin", traj)]
+    cfg = MocapConfig(rate_hz=120.0, position_noise_m=0.0, orientation_noise_deg=0.0)
+    stream = simulate_mocap(bodies, 0, 100_000_000, cfg, np.random.default_rng(0))
+    packets = [pkt for _, pkt in mocap_packets(stream)]
+    port = free_udp_port()
+    relay = MocapRelayNode(MocapRelayParams(local_address="127.0.0.1", data_port=port, stamp_source="natnet",
+                                            bodies=["1:camera", "2:gelsight"]))
+    host = LocalHost([relay])
+    sink = Collect()
+    host.add_sink(sink)
+    host.start()  # binds the socket
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
+        for pkt in packets:
+            tx.sendto(pkt, ("127.0.0.1", port))
+    host.run(until_ns=10_000_000)
+    host.close()
+    gel = [p for t, _, _, p in sink.items if t == "mocap/gelsight/pose"]
+    lost = int((~stream.valid[1]).sum())
+    assert len(gel) == len(packets) - lost and relay.counts["frames"] == len(packets)
+    stamps = [p.stamp for p in gel]
+    assert stamps == sorted(stamps)
+    assert np.isclose(gel[-1].pose.position[0], stream.positions[1, -1, 0], atol=1e-6)
+
+
+def test_body_list_is_validated() -> None:
+    assert parse_bodies(["1:camera", "12:object"]) == {1: "camera", 12: "object"}
+    with pytest.raises(ValidationError, match="'bodies'"):
+        MocapRelayNode(MocapRelayParams(bodies=["camera"]))
+    with pytest.raises(ValidationError, match="duplicate"):
+        parse_bodies(["1:a", "1:b"])
