@@ -78,6 +78,13 @@ def main() -> int:
     print(f"input: {pts.shape[0]:,} points, grid {shape}, {int(occupied.sum()):,} occupied voxels, "
           f"r={DEFAULT_RADIUS} K={DEFAULT_K} eps={DEFAULT_EPS}, {np.count_nonzero(s == 0) / s.size:.0%} zero pressures")
 
+    # Warm-up on a few points: loads numba and the compiled kernels (compiles them on a first run),
+    # a once-per-process cost kept out of the timing but reported.
+    t0, c0 = time.perf_counter(), time.process_time()
+    tactile_field_on_grid(pts[:1000], s[:1000], occupied.reshape(shape), workers=args.workers)
+    print(f"warm-up (numba import + kernel load/compile): {time.perf_counter() - t0:.2f} s wall "
+          f"({time.process_time() - c0:.2f} s CPU)")
+
     tracemalloc.start()
     t0, c0 = time.perf_counter(), time.process_time()
     fast = tactile_field_on_grid(pts, s, occupied.reshape(shape), workers=args.workers)

@@ -22,7 +22,8 @@ Defaults (in the normalized [-1, 1]^3 units the grid lives in):
 Ties: the result depends only on the multiset of the K largest values, never on which of several
 equal values was picked, so ties need no index rule. Both implementations below reduce those K values
 in one canonical order (descending, float64 accumulation, one shared routine), so they agree bit for
-bit given the same inclusion test ``dx*dx + dy*dy + dz*dz <= r*r`` in float64.
+bit given the same inclusion test ``(dx*dx + dy*dy) + dz*dz <= r*r`` in float64 (the grid path is
+compiled by numba without fast-math, so that order holds and no FMA is formed).
 """
 
 from __future__ import annotations
@@ -31,21 +32,17 @@ import math
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-from scipy.ndimage import minimum_filter
 from scipy.spatial import cKDTree
 
+from tactile_field_ros.fusion.grid import axis_centres
 from tactile_field_ros.validation import ValidationError, as_array, as_finite_array
 
 DEFAULT_RADIUS = 0.03
 DEFAULT_K = 8
 DEFAULT_EPS = 0.01
 
-#: Below this many points the grid path computes top-K directly instead of first bounding it on a
-#: subsample (see :func:`tactile_field_on_grid`).
-_DIRECT_BELOW = 200_000
-_SUBSAMPLE_STRIDE = 6
-_CHUNK = 1 << 19
-
+#: Cells and samples are indexed with int32 in the grid path (half the memory traffic of int64).
+_INDEX_LIMIT = 2**31 - 1
 
 def check_field_parameters(radius: float, k: int, eps: float) -> tuple[float, int, float]:
     """Validate r > 0, integer K >= 1 and eps > 0 (eq. 5 needs all three), returning them typed."""
@@ -130,26 +127,16 @@ def tactile_field(
     return out
 
 
-def _float_sort_key(values: np.ndarray) -> np.ndarray:
-    """uint32 keys whose ascending order is the values' descending order (float32 total order)."""
-    bits = values.astype(np.float32).view(np.uint32)
-    ascending = np.where(bits >> 31 == 1, ~bits, bits | np.uint32(0x80000000))
-    return ~ascending
-
-
-def _key_to_float(keys: np.ndarray) -> np.ndarray:
-    ascending = ~keys
-    bits = np.where(ascending >> 31 == 1, ascending & np.uint32(0x7FFFFFFF), ~ascending)
-    return bits.astype(np.uint32).view(np.float32)
-
-
 class _PaddedLattice:
     """The voxel grid over [-1, 1]^3 padded so that every reachable neighbour index stays in range.
 
-    A sample in voxel i can reach voxel centres at most ``m = ceil(r/h + 1/2)`` voxels away per axis;
-    samples up to m voxels outside the grid are kept, so the padding is 2m. Padding voxels are never
-    occupied, which removes all bounds checks from the inner loop.
+    Samples are binned into cells that coincide with the voxels. A sample in cell i can reach voxel
+    centres at most ``m = ceil(r/h + 1/2)`` voxels away per axis; samples up to m voxels outside the
+    grid are kept, so the padding is 2m. Padding voxels are never occupied, which removes all bounds
+    checks from the compiled loops.
     """
+
+    n_sub = 3
 
     def __init__(self, shape: tuple[int, int, int], radius: float) -> None:
         self.shape = np.asarray(shape, dtype=np.int64)
@@ -157,153 +144,109 @@ class _PaddedLattice:
         self.m = np.ceil(radius / self.h + 0.5).astype(np.int64)
         self.pad = 2 * self.m
         self.pshape = self.shape + 2 * self.pad
+        self.n_cells = int(np.prod(self.pshape))
         self.strides = np.array([self.pshape[1] * self.pshape[2], self.pshape[2], 1], dtype=np.int64)
-        offsets = []
-        r2 = radius * radius * (1 + 1e-9)
-        for ox in range(-self.m[0], self.m[0] + 1):
-            for oy in range(-self.m[1], self.m[1] + 1):
-                for oz in range(-self.m[2], self.m[2] + 1):
-                    o = np.array([ox, oy, oz])
-                    gap = np.maximum(np.abs(o) - 0.5, 0.0) * self.h  # nearest approach of a cell to that centre
-                    if float(gap @ gap) <= r2:
-                        offsets.append(o)
-        self.offsets = np.array(offsets, dtype=np.int64)
-        self.offset_lin = self.offsets @ self.strides
+        # Offsets o whose cell comes within r of the voxel centre (the 1e-9 margin absorbs rounding
+        # in the binning): the stencil is symmetric, so it serves sample -> voxel and voxel -> cell.
+        rng = [np.arange(-mm, mm + 1) for mm in self.m]
+        o = np.stack(np.meshgrid(*rng, indexing="ij"), axis=-1).reshape(-1, 3)
+        gap = np.maximum(np.abs(o) - 0.5, 0.0) * self.h  # nearest approach of cell o to the centre
+        near = (gap * gap).sum(axis=1) <= radius * radius * (1 + 1e-9)
+        self.offsets = o[near]
+        # Nearest cells first: the running top-K fills with large in-range values early.
+        self.offsets = self.offsets[np.argsort((self.offsets.astype(np.float64) ** 2 * self.h**2).sum(axis=1),
+                                               kind="stable")]
+        self.offset_lin = np.ascontiguousarray(self.offsets @ self.strides)
+        # The same per sub-cell (cells split n_sub times per axis): the voxels a sample in that part
+        # of its cell can reach, a tighter set for pruning. Flat, sub-cell u owns [start[u], start[u+1]).
+        parts = []
+        for sub in np.ndindex(self.n_sub, self.n_sub, self.n_sub):
+            lo = -0.5 + np.asarray(sub) / self.n_sub  # the sub-cell's box, in cell edges from the cell centre
+            gap = np.maximum(0.0, np.maximum(lo - self.offsets, self.offsets - (lo + 1.0 / self.n_sub))) * self.h
+            parts.append(self.offsets[(gap * gap).sum(axis=1) <= radius * radius * (1 + 1e-9)])
+        self.sub_start = np.concatenate([[0], np.cumsum([len(q) for q in parts])]).astype(np.int64)
+        self.sub_offsets = np.ascontiguousarray(np.concatenate(parts))
+        self.sub_offset_lin = np.ascontiguousarray(self.sub_offsets @ self.strides)
 
-    def stencil_min(self, thr: np.ndarray) -> np.ndarray:
-        """Per cell, the smallest threshold among the voxels a sample in that cell could reach."""
-        footprint = np.zeros(tuple(2 * self.m + 1), dtype=bool)
-        footprint[tuple((self.offsets + self.m).T)] = True
-        # The stencil is symmetric, so the filter's mirroring convention does not matter.
-        return minimum_filter(thr.reshape(tuple(self.pshape)), footprint=footprint, mode="constant",
-                              cval=np.inf).ravel()
-
-    def padded_flat(self, grid: np.ndarray, fill: float) -> np.ndarray:
-        out = np.full(tuple(self.pshape), fill, dtype=grid.dtype)
-        p = self.pad
-        out[p[0] : p[0] + self.shape[0], p[1] : p[1] + self.shape[1], p[2] : p[2] + self.shape[2]] = grid
-        return out.ravel()
-
-    def unpadded_index(self, lin: np.ndarray) -> np.ndarray:
-        """Flat padded indices -> flat indices into the (D, H, W) grid."""
-        ijk = np.stack(np.unravel_index(lin, tuple(self.pshape)), axis=1) - self.pad
-        return np.ravel_multi_index(tuple(ijk.T), tuple(self.shape))
+    def padded_flat(self, vox: np.ndarray) -> np.ndarray:
+        """(V, 3) unpadded voxel indices -> flat padded lattice indices."""
+        return (vox + self.pad) @ self.strides
 
 
-def _pairs_for_chunk(
-    cols: np.ndarray, s: np.ndarray, lat: _PaddedLattice, thr: np.ndarray, stencil_min: np.ndarray | None, r2: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(target, value) pairs with value > thr[target] within r, plus targets of value == thr[target].
-
-    ``cols`` is (3, n): one contiguous row of coordinates per axis.
-    """
-    reach = float(np.min(lat.m * lat.h))
-    if cols.size and (float(cols.min()) < -1.0 - reach or float(cols.max()) >= 1.0 + reach):
-        keep = np.all((cols >= (-1.0 - lat.m * lat.h)[:, None]) & (cols < (1.0 + lat.m * lat.h)[:, None]), axis=0)
-        cols, s = cols[:, keep], s[keep]
-    # Padded lattice index per axis (non-negative now, so truncation is floor).
-    ia = [((cols[a] + 1.0) * (1.0 / lat.h[a]) + float(lat.pad[a])).astype(np.int64) for a in range(3)]
-    base = ia[0] * lat.strides[0] + ia[1] * lat.strides[1] + ia[2]
-    if stencil_min is not None:  # drop samples below the bound of every voxel they could reach
-        keep = np.flatnonzero(s >= stencil_min[base])
-        cols, ia, s, base = [c[keep] for c in cols], [i[keep] for i in ia], s[keep], base[keep]
-    # thr[base + lin] read as a shifted view thr[lin - lo:][base + lo]: no per-offset index array.
-    lo = int(lat.offset_lin.min())
-    base_lo = base + lo
-    t = np.empty(s.shape[0], dtype=np.float32)
-    ok = np.empty(s.shape[0], dtype=bool)
-    tg_out, val_out, tie_out = [], [], []
-    for o, lin in zip((lat.offsets - lat.pad + 0.5).tolist(), lat.offset_lin.tolist()):
-        np.take(thr[lin - lo :], base_lo, out=t)
-        np.greater_equal(s, t, out=ok)  # +inf (unoccupied) never passes; -inf (no bound) always does
-        cand = np.flatnonzero(ok)
-        if cand.size == 0:
-            continue
-        # Squared distance to the target centre -1 + (i + 0.5) * h, formed exactly as the reference does
-        # (ia + o - pad + 0.5 is the same half-integer i + 0.5, exactly).
-        d2 = None
-        for a in range(3):
-            d = cols[a][cand] - (-1.0 + (ia[a][cand] + o[a]) * lat.h[a])
-            d2 = d * d if d2 is None else d2 + d * d
-        cand = cand[d2 <= r2]
-        sv, tv = s[cand], t[cand]
-        above = sv > tv
-        tgt = base[cand] + lin
-        tg_out.append(tgt[above])
-        val_out.append(sv[above])
-        tie_out.append(tgt[~above])
-    if not tg_out:
-        empty = np.zeros(0, dtype=np.int64)
-        return empty, np.zeros(0, dtype=np.float32), empty
-    return np.concatenate(tg_out), np.concatenate(val_out), np.concatenate(tie_out)
+def _split(n: int, pieces: int) -> list[tuple[int, int]]:
+    bounds = np.linspace(0, n, pieces + 1).astype(np.int64)
+    return [(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
 
 
-def _top_k_on_lattice(
-    cols: np.ndarray, s: np.ndarray, lat: _PaddedLattice, occ_pad: np.ndarray, r2: float, k: int, workers: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Exact top-K rows for every reached voxel: (padded flat index (A,), rows (A, K), counts (A,)).
-
-    For many samples, a lower bound T_v on each voxel's K-th largest value comes first from a strided
-    subsample (its own exact K-th largest value: a subset of v's samples can only have a smaller one).
-    Samples below T_v cannot be among v's K largest and are skipped before any distance is computed;
-    samples equal to T_v are only counted, since any of them is as good as another.
-    """
-    thr = np.where(occ_pad, -np.inf, np.inf).astype(np.float32)
-    stencil_min = None
-    if s.shape[0] >= _DIRECT_BELOW:
-        sub_idx, sub_rows, sub_counts = _top_k_on_lattice(
-            np.ascontiguousarray(cols[:, ::_SUBSAMPLE_STRIDE]), s[::_SUBSAMPLE_STRIDE], lat, occ_pad, r2, k, workers
-        )
-        full = sub_counts == k
-        thr[sub_idx[full]] = sub_rows[full, k - 1].astype(np.float32)
-        stencil_min = lat.stencil_min(thr)
-
-    starts = range(0, s.shape[0], _CHUNK)
-    work = [(cols[:, a : a + _CHUNK], s[a : a + _CHUNK]) for a in starts]
-    if workers > 1 and len(work) > 1:
-        with ThreadPoolExecutor(max_workers=workers) as pool:  # numpy releases the GIL in these loops
-            parts = list(pool.map(lambda w: _pairs_for_chunk(w[0], w[1], lat, thr, stencil_min, r2), work))
+def _in_threads(fn, ranges: list[tuple[int, int]], workers: int, *args: object) -> None:
+    """Run ``fn(*args, start, stop)`` over the ranges; the kernels release the GIL, so threads run in parallel."""
+    if workers > 1 and len(ranges) > 1:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            list(pool.map(lambda r: fn(*args, *r), ranges))
     else:
-        parts = [_pairs_for_chunk(p, v, lat, thr, stencil_min, r2) for p, v in work]
-    if parts:
-        tgt = np.concatenate([p[0] for p in parts])
-        val = np.concatenate([p[1] for p in parts])
-        ties = np.concatenate([p[2] for p in parts])
-    else:
-        tgt, val, ties = np.zeros(0, np.int64), np.zeros(0, np.float32), np.zeros(0, np.int64)
-    del parts
+        for a, b in ranges:
+            fn(*args, a, b)
 
-    # Sort pairs by (voxel, descending value) through one int64 key, keep the first K per voxel.
-    keys = (tgt << 32) | _float_sort_key(val).astype(np.int64)
-    del tgt, val
-    keys.sort()
-    vox = keys >> 32
-    first = np.ones(vox.size, dtype=bool)
-    first[1:] = vox[1:] != vox[:-1]
-    group_start = np.flatnonzero(first)
-    group_id = np.cumsum(first) - 1
-    rank = np.arange(vox.size) - group_start[group_id]
-    sel = rank < k
-    sel_vox, sel_rank = vox[sel], rank[sel]
-    sel_val = _key_to_float((keys[sel] & 0xFFFFFFFF).astype(np.uint32))
-    del keys, vox, rank, group_id, first
 
-    tie_vox, tie_count = np.unique(ties, return_counts=True)
-    active = np.union1d(sel_vox[sel_rank == 0], tie_vox)
-    rows = np.zeros((active.size, k), dtype=np.float64)
-    counts = np.zeros(active.size, dtype=np.int64)
-    row_of = np.searchsorted(active, sel_vox)
-    rows[row_of, sel_rank] = sel_val
-    np.add.at(counts, row_of, 1)
-    if tie_vox.size:
-        # Values equal to T_v rank right after the values above it: fill the free slots with T_v.
-        trow = np.searchsorted(active, tie_vox)
-        fill = np.minimum(k - counts[trow], tie_count)
-        rep_row = np.repeat(trow, fill)
-        rep_col = np.repeat(counts[trow], fill) + (np.arange(rep_row.size) - np.repeat(np.cumsum(fill) - fill, fill))
-        rows[rep_row, rep_col] = np.repeat(thr[tie_vox].astype(np.float64), fill)
-        counts[trow] += fill
-    return active, rows, counts
+def _top_k_per_voxel(
+    pts: np.ndarray, s: np.ndarray, occ: np.ndarray, radius: float, k: int, workers: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(V, 3) occupied voxel indices, their exact top-K rows (V, K) float64 and counts (V,)."""
+    from tactile_field_ros.fusion import _kernels as kern  # numba loads only when the grid path runs
+
+    lat = _PaddedLattice(occ.shape, radius)
+    if lat.n_cells >= _INDEX_LIMIT or pts.shape[0] >= _INDEX_LIMIT:
+        raise ValidationError(f"occupied/points: grid {occ.shape} (padded to {lat.n_cells} cells) or {pts.shape[0]} "
+                              f"samples exceed the grid path's int32 indices ({_INDEX_LIMIT})")
+    reach = lat.m * lat.h
+    n, n_cells, r2 = pts.shape[0], lat.n_cells, radius * radius
+    xs, ys, zs = (axis_centres(int(d)) for d in lat.shape)
+    geometry = (lat.pad, lat.strides, lat.offset_lin, xs, ys, zs)
+
+    # 1. Bin the samples; per cell keep its k largest pressures (and which samples hold them). Each
+    #    thread fills its own lists, merged afterwards.
+    cell_of = np.empty(n, dtype=np.int32)
+    sub_of = np.empty(n, dtype=np.uint8)
+    point_ranges = _split(n, workers)
+    binning = (pts, s, -1.0 - reach, 1.0 + reach, 1.0 / lat.h, lat.pad.astype(np.float64), lat.pad - lat.m,
+               lat.pad + lat.shape + lat.m - 1, lat.strides, lat.n_sub, cell_of, sub_of)
+    tops = [(np.full((n_cells, k), -np.inf, np.float32), np.zeros((n_cells, k), np.int32), np.zeros(n_cells, np.int32))
+            for _ in point_ranges]
+    _in_threads(lambda i, _: kern.bin_samples(*binning, *tops[i], *point_ranges[i]),
+                [(i, i + 1) for i in range(len(point_ranges))], workers)
+    top_val, top_idx, top_cnt = tops[0]
+    for other in tops[1:]:
+        kern.merge_tops(top_val, top_idx, top_cnt, *other)
+    tops.clear()
+
+    # 2. A lower bound T_v on each occupied voxel's K-th largest value, from the cells' top lists only.
+    vox = np.argwhere(occ).astype(np.int64)
+    bound = np.empty(vox.shape[0], dtype=np.float32)
+    vox_ranges = _split(vox.shape[0], 8 * workers)
+    _in_threads(kern.voxel_lower_bounds, vox_ranges, workers, vox, *geometry, pts, s, top_val, top_idx, top_cnt, r2,
+                bound)
+
+    # 3. Drop every sample below the bound of all voxels it can reach (unoccupied voxels: +inf).
+    thr = np.full(n_cells, np.inf, dtype=np.float32)
+    thr[lat.padded_flat(vox)] = bound
+    cells = np.flatnonzero(top_cnt)
+    row_of = np.full(n_cells, -1, dtype=np.int32)
+    row_of[cells] = np.arange(cells.size)
+    cell_bound = np.empty((cells.size, lat.n_sub**3), dtype=np.float32)
+    kern.cell_bounds(cells, lat.sub_offset_lin, lat.sub_start, thr, cell_bound)
+    keep = np.empty(n, dtype=np.bool_)
+    padded_centres = [-1.0 + (np.arange(-pp, d + pp) + 0.5) * (2.0 / d) for d, pp in zip(occ.shape, lat.pad)]
+    _in_threads(kern.mark_survivors, point_ranges, workers, pts, cell_of, sub_of, s, row_of, cell_bound, thr,
+                lat.sub_offsets, lat.sub_start, lat.strides, *padded_centres, r2, keep)
+    cell_start, xyz, sv = kern.sort_by_cell(np.flatnonzero(keep), cell_of, n_cells, pts, s)
+
+    # 4. Exact top-K of every occupied voxel over the survivors.
+    cell_max = np.ascontiguousarray(top_val[:, 0])
+    rows = np.zeros((vox.shape[0], k), dtype=np.float64)
+    counts = np.zeros(vox.shape[0], dtype=np.int64)
+    _in_threads(kern.voxel_top_k, vox_ranges, workers, vox, *geometry, cell_start, xyz, sv, cell_max, bound, r2,
+                rows, counts)
+    return vox, rows, counts
 
 
 def tactile_field_on_grid(
@@ -321,10 +264,21 @@ def tactile_field_on_grid(
     ``points`` (N, 3) are in normalized cube units (see :func:`~tactile_field_ros.fusion.grid.normalize_to_unit_cube`),
     ``occupied`` is the (D, H, W) bool mask sigma > 0 at the voxel centres. Returns (D, H, W) float32,
     equal bit for bit to :func:`tactile_field` at :func:`~tactile_field_ros.fusion.grid.voxel_centres`.
+    ``workers`` threads run the compiled loops (numba, a hard requirement of this function).
 
-    Work goes from the samples to the few voxel centres each can reach (a fixed stencil of lattice
-    offsets), with a per-voxel lower bound on the K-th largest value that discards most samples before
-    any distance is computed; memory stays O(N + voxels).
+    Algorithm (exact, O(N + V * |stencil| * K) time, O(N + cells * K) memory):
+
+    1. Bin the samples into voxel-sized cells; keep each cell's K largest pressures.
+    2. For each occupied voxel v, T_v = K-th largest of those per-cell top values that lie within r
+       of v's centre. They are a subset of v's neighbourhood, so T_v <= the neighbourhood's K-th value.
+    3. A sample below T_v of every voxel it can reach cannot be in any top-K and is dropped (most
+       samples are: presses overlap, and only the highest ones matter).
+    4. For each occupied voxel, the running top-K over the surviving samples of the cells within
+       reach, skipping cells whose maximum does not exceed the running K-th value.
+
+    Only values below a voxel's K-th largest are ever skipped, so the multiset of K largest values
+    is exactly the reference's, and both reduce it by :func:`mean_of_top_values`. The inclusion test
+    is the reference's float64 ``(dx*dx + dy*dy) + dz*dz <= r*r`` against the same centres.
     """
     radius, k, eps = check_field_parameters(radius, k, eps)
     pts, s = _check_samples(points, pressures)
@@ -338,11 +292,8 @@ def tactile_field_on_grid(
     out = np.where(occ, np.float32(eps), np.float32(0.0)).astype(np.float32)
     if pts.shape[0] == 0 or not occ.any():
         return out
-    lat = _PaddedLattice(occ.shape, radius)
-    occ_pad = lat.padded_flat(occ, False)
-    cols = np.ascontiguousarray(pts.T)  # (3, N): contiguous per-axis rows for the inner loop
-    del pts
-    active, rows, counts = _top_k_on_lattice(cols, s, lat, occ_pad, radius * radius, k, workers)
-    if active.size:
-        out.ravel()[lat.unpadded_index(active)] = mean_of_top_values(rows, counts)
+    vox, rows, counts = _top_k_per_voxel(np.ascontiguousarray(pts), np.ascontiguousarray(s), occ, radius, k, workers)
+    hit = counts > 0
+    if hit.any():
+        out[tuple(vox[hit].T)] = mean_of_top_values(rows[hit], counts[hit])
     return out
