@@ -1,0 +1,32 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""``tactile-field demo``: the whole pipeline on the synthetic world, writing everything under --out."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+
+from nodes.demo import DemoSettings, run_demo
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``demo`` subcommand."""
+    p = sub.add_parser("demo", help="run the whole pipeline on the synthetic world (the main job)",
+                       description="Records every message type to MCAP and replays it; records synthetic "
+                                   "captures of a plant, a light and a heavy object; calibrates the GelSight; "
+                                   "fuses ground-truth tactile fields; predicts fields from single images with "
+                                   "the shipped network and scores them over tau; plans RRT* paths through them.")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--seed", type=int, default=0, help="seed of the synthetic objects")
+    p.add_argument("--gelsight-frames", type=int, default=DemoSettings.gelsight_frames,
+                   help=f"GelSight frames per object (default {DemoSettings.gelsight_frames}; the paper used 7000+)")
+    p.add_argument("--grid", type=int, default=DemoSettings.grid, help=f"voxels per axis (default {DemoSettings.grid})")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the demo."""
+    settings = dataclasses.replace(DemoSettings(), seed=args.seed, gelsight_frames=args.gelsight_frames, grid=args.grid)
+    run_demo(args.out, settings)
+    return 0
