@@ -12,7 +12,7 @@ gelsight:
     source: device
     device_index: 1
     estimator: classical
-    calibration_file: gelsight_calibration.npz
+    calibration_file: gelsight_calibration.safetensors
     rezero_frames: 10
 mocap_relay:
   ros__parameters:

@@ -4,7 +4,7 @@ gelsight:
   ros__parameters:
     source: topic
     estimator: classical
-    calibration_file: gelsight_calibration.npz
+    calibration_file: gelsight_calibration.safetensors
 tactile_fusion:
   ros__parameters:
     grid_size: 100
