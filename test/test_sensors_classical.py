@@ -35,22 +35,22 @@ def test_held_out_objects(estimator, held_out_objects):
     pairs = held_out_objects
     pred = np.stack([estimator.estimate_array(img) for img in pairs.images])
     s = pressure_scores(pred, pairs.truth)
-    # measured for these frames: MAE 0.054, r 0.86, contact IoU 0.44 (whole-pad contacts show no gradient)
+    # measured for these frames: MAE 0.054, r 0.85, contact IoU 0.50 (whole-pad contacts show no gradient)
     assert s.mae < 0.08
     assert s.pearson_r > 0.75
-    assert s.contact_iou > 0.3
+    assert s.contact_iou > 0.35
     frac = (pairs.truth > 0.01).mean(axis=(1, 2))
     partial = (frac > 0) & (frac < 0.9)  # contact edge in view
     sp = pressure_scores(pred[partial], pairs.truth[partial])
-    assert sp.mae < 0.04 and sp.pearson_r > 0.8
+    assert sp.mae < 0.04 and sp.pearson_r > 0.9 and sp.contact_iou > 0.7  # measured 0.024, 0.97, 0.85
 
 
 def test_held_out_ball_presses_are_accurate(estimator):
     frames = ball_press_frames(BallPressConfig(presses=10, seed=21, reference_frames=1))[1:]
     pred = np.stack([estimator.estimate_array(f.image) for f in frames])
     s = pressure_scores(pred, np.stack([f.truth for f in frames]))
-    # measured: MAE 0.0016, r 0.999, IoU 0.78 (the gel blur widens the rim by a pixel or two)
-    assert s.mae < 0.005 and s.pearson_r > 0.98 and s.contact_iou > 0.65
+    # measured: MAE 0.0007, r 0.999, IoU 0.87
+    assert s.mae < 0.005 and s.pearson_r > 0.98 and s.contact_iou > 0.75
 
 
 def test_no_contact_gives_zero_pressure(estimator):

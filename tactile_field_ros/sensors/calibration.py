@@ -58,6 +58,7 @@ class FitSettings:
     outer_fraction: float = 1.3  # pixels with r > this * a are paired with slope 0
     floor_over_noise: float = 2.0
     min_height_floor_m: float = 5e-6
+    keep_depth_m: float = 4e-5  # deeper than this counts as contact even outside a colour outline
 
 
 @dataclass(frozen=True)
@@ -73,6 +74,7 @@ class GelSightCalibration:
     winkler_modulus_pa_per_m: float
     p_max_pa: float
     ball_radius_m: float
+    keep_depth_m: float = 4e-5
     report: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -89,14 +91,15 @@ class GelSightCalibration:
     def reconstructor(self) -> HeightReconstructor:
         """The image -> indentation pipeline this calibration defines."""
         return HeightReconstructor(self.reference, self.lut, self.shrink_factor, self.blur_px,
-                                   self.contact_threshold, self.height_floor_m)
+                                   self.contact_threshold, self.height_floor_m, self.keep_depth_m)
 
     def settings(self) -> dict:
         """The scalar part, JSON-ready."""
         return {"shrink_factor": self.shrink_factor, "blur_px": self.blur_px,
                 "contact_threshold": self.contact_threshold, "height_floor_m": self.height_floor_m,
                 "winkler_modulus_pa_per_m": self.winkler_modulus_pa_per_m, "p_max_pa": self.p_max_pa,
-                "ball_radius_m": self.ball_radius_m, "lut_lo": self.lut.lo, "lut_step": self.lut.step}
+                "ball_radius_m": self.ball_radius_m,
+                "keep_depth_m": self.keep_depth_m, "lut_lo": self.lut.lo, "lut_step": self.lut.step}
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the calibration as a .safetensors file (arrays + JSON metadata)."""
@@ -138,7 +141,8 @@ class GelSightCalibration:
         lut = GradientLUT(tensors["lut_table"], tensors["lut_counts"], float(s["lut_lo"]), float(s["lut_step"]))
         return cls(tensors["reference"], lut, int(s["shrink_factor"]), float(s["blur_px"]),
                    float(s["contact_threshold"]), float(s["height_floor_m"]), float(s["winkler_modulus_pa_per_m"]),
-                   float(s["p_max_pa"]), float(s["ball_radius_m"]), json.loads(meta.get("report", "{}")))
+                   float(s["p_max_pa"]), float(s["ball_radius_m"]), float(s.get("keep_depth_m", 4e-5)),
+                   json.loads(meta.get("report", "{}")))
 
 
 def fit_calibration(reference_frames: Sequence[np.ndarray], press_frames: Sequence[np.ndarray], ball_radius_m: float,
@@ -198,11 +202,11 @@ def fit_calibration(reference_frames: Sequence[np.ndarray], press_frames: Sequen
                           st.lut_step)
 
     # 3. noise floor of the reconstructed height, from the no-contact frames
-    recon = HeightReconstructor(reference, lut, st.shrink_factor, st.blur_px, threshold, 0.0)
+    recon = HeightReconstructor(reference, lut, st.shrink_factor, st.blur_px, threshold, 0.0, st.keep_depth_m)
     rest = [recon.reconstruct(f).depth_m for f in refs]
     height_noise = float(np.percentile(np.stack(rest), 99.5))
     floor = max(st.min_height_floor_m, st.floor_over_noise * height_noise)
-    recon = HeightReconstructor(reference, lut, st.shrink_factor, st.blur_px, threshold, floor)
+    recon = HeightReconstructor(reference, lut, st.shrink_factor, st.blur_px, threshold, floor, st.keep_depth_m)
 
     # 4. Winkler modulus so that estimated forces match the load cell
     cell = recon.pixel_m[0] * recon.pixel_m[1]
@@ -225,4 +229,4 @@ def fit_calibration(reference_frames: Sequence[np.ndarray], press_frames: Sequen
         modulus = float(winkler_modulus_pa_per_m)
     report["winkler_modulus_pa_per_m"] = modulus
     return GelSightCalibration(reference, lut, st.shrink_factor, st.blur_px, threshold, floor, modulus,
-                               float(p_max_pa), float(ball_radius_m), report)
+                               float(p_max_pa), float(ball_radius_m), st.keep_depth_m, report)

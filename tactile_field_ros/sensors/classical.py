@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Classical GelSight pressure estimator: no learned weights, only a calibration file.
 
-image -> difference from the reference -> gradient table -> Poisson (DCT) height -> Winkler
+image -> difference from the reference -> gradient table -> Poisson (DCT) height -> contact mask -> Winkler
 pressure ``P = k * indentation`` -> mean over each of the 24x32 skin cells -> ``s = P / P_max``
 clipped to [0, 1] (paper eq. 3). Each stage is vectorised numpy/OpenCV at 160x120, so one frame takes
 a few milliseconds on one core (bench/pressure.py measures it).
@@ -51,7 +51,7 @@ class ClassicalPressureEstimator:
         c = self.calibration
         self.calibration = GelSightCalibration(ref, c.lut, c.shrink_factor, c.blur_px, c.contact_threshold,
                                                c.height_floor_m, c.winkler_modulus_pa_per_m, c.p_max_pa,
-                                               c.ball_radius_m, c.report)
+                                               c.ball_radius_m, c.keep_depth_m, c.report)
         self._recon = self.calibration.reconstructor()
 
     def pressure_pa(self, rgb: np.ndarray) -> np.ndarray:

@@ -9,6 +9,11 @@ the untouched gel sits at zero. Everything runs at a reduced resolution (``shrin
 160x120 for the Mini's 320x240 stream): the pressure grid is 24x32 anyway, averaging 2x2 pixels
 halves the noise, and it keeps a frame well inside the 10 ms budget.
 
+Poisson integration spreads a little height past the rim of a contact (the smoothed gradients
+do not stop sharply), so the indentation is kept only inside the filled outline of the pixels
+whose colour changed, or where it is clearly deep (``keep_depth_m``: the interior of a flat
+contact that crosses the pad's edge is not enclosed by any outline but is deep).
+
 The gel can only be pushed in, so the rest level is the low end of the height distribution over
 the pixels whose colour did not change; a low percentile rather than the minimum keeps one noisy
 pixel from setting it. A contact that covers the whole pad with no edge in view shows no gradient
@@ -43,7 +48,7 @@ class HeightReconstructor:
     """Turns full-resolution RGB tactile frames into indentation maps (one instance per calibration)."""
 
     def __init__(self, reference: np.ndarray, lut: GradientLUT, shrink_factor: int, blur_px: float,
-                 contact_threshold: float, height_floor_m: float,
+                 contact_threshold: float, height_floor_m: float, keep_depth_m: float = 4e-5,
                  sensing_size_m: tuple[float, float] = (mini.SENSING_WIDTH_M, mini.SENSING_HEIGHT_M)) -> None:
         ref = np.asarray(reference, dtype=np.float32)
         if ref.ndim != 3 or ref.shape[2] != 3:
@@ -56,6 +61,7 @@ class HeightReconstructor:
         self.blur_px = float(blur_px)
         self.contact_threshold = float(contact_threshold)
         self.height_floor_m = float(height_floor_m)
+        self.keep_depth_m = float(keep_depth_m)
         self.ref_small = shrink(ref, self.shrink_factor)
         self.shape = self.ref_small.shape[:2]
         # metres per reduced pixel along x (columns) and y (rows); the Mini's pixels are not square
@@ -89,4 +95,13 @@ class HeightReconstructor:
         diff = self.colour_difference(rgb)
         change = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
         gx, gy = self.gradients(diff)
-        return HeightResult(self.depth_from_gradients(gx, gy, change), change)
+        depth = self.depth_from_gradients(gx, gy, change)
+        return HeightResult(depth * self.contact_mask(change, depth), change)
+
+    def contact_mask(self, colour_change: np.ndarray, depth: np.ndarray) -> np.ndarray:
+        """Filled outlines of the changed pixels, plus every pixel deeper than ``keep_depth_m``."""
+        changed = (colour_change > self.contact_threshold).astype(np.uint8)
+        contours, _ = cv2.findContours(changed, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        filled = np.zeros_like(changed)
+        cv2.drawContours(filled, contours, -1, 1, thickness=-1)
+        return (filled > 0) | (depth > self.keep_depth_m)
