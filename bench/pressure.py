@@ -39,16 +39,21 @@ WEIGHTS = Path(__file__).resolve().parents[1] / "tactile_field_ros/sensors/weigh
 GOAL_MS = 10.0
 
 
-def ms_per_frame(fn, images: np.ndarray, repeats: int = 2) -> float:
-    """Best-of-``repeats`` mean milliseconds of ``fn`` per image."""
+def ms_per_frame(fn, images: np.ndarray, repeats: int = 2) -> tuple[float, float]:
+    """Best-of-``repeats`` mean wall and CPU milliseconds of ``fn`` per image.
+
+    On one thread the CPU time is the work itself; the wall time also holds whatever other processes
+    on a shared machine took from this one, so both are printed.
+    """
     fn(images[0])
-    best = np.inf
+    wall = cpu = np.inf
     for _ in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         for img in images:
             fn(img)
-        best = min(best, (time.perf_counter() - t) / len(images))
-    return best * 1e3
+        wall = min(wall, (time.perf_counter() - t) / len(images))
+        cpu = min(cpu, (time.process_time() - c) / len(images))
+    return wall * 1e3, cpu * 1e3
 
 
 def row(name: str, s: PressureScores) -> str:
@@ -121,20 +126,23 @@ def main() -> int:
         print(row("learned (U-Net)", pressure_scores(learned.estimate_batch(ball_imgs), ball_truth)))
 
     timing = pairs.images[np.linspace(0, len(pairs) - 1, args.timing_frames).astype(int)]
-    print("time per 320x240 frame, one thread:")
-    c_ms = ms_per_frame(classical.estimate_array, timing)
+    print("time per 320x240 frame, one thread (wall / CPU):")
+    c_ms, c_cpu = ms_per_frame(classical.estimate_array, timing)
     full = ClassicalPressureEstimator(fit_calibration(refs, presses, cal_cfg.ball_radius_m, P_MAX, forces,
                                                       settings=FitSettings(shrink_factor=1, blur_px=2.0)))
-    f_ms = ms_per_frame(full.estimate_array, timing)
-    print(f"  classical              {c_ms:6.2f} ms  (goal {GOAL_MS:.0f} ms: {GOAL_MS / c_ms:.1f}x under)")
-    print(f"  classical, full res    {f_ms:6.2f} ms  (reference; reduced grid is {f_ms / c_ms:.1f}x faster)")
+    f_ms, f_cpu = ms_per_frame(full.estimate_array, timing)
+    print(f"  classical              {c_ms:6.2f} / {c_cpu:5.2f} ms  (goal {GOAL_MS:.0f} ms: wall {GOAL_MS / c_ms:.1f}x "
+          f"under)")
+    print(f"  classical, full res    {f_ms:6.2f} / {f_cpu:5.2f} ms  (reference; the 160x120 grid is {f_cpu / c_cpu:.1f}x "
+          f"less CPU)")
     if learned is not None:
         import torch
 
-        l_ms = ms_per_frame(learned.estimate_array, timing)
+        l_ms, l_cpu = ms_per_frame(learned.estimate_array, timing)
         torch.set_num_threads(2)
-        l2_ms = ms_per_frame(learned.estimate_array, timing)
-        print(f"  learned (U-Net)        {l_ms:6.2f} ms  ({l_ms / c_ms:.1f}x the classical); 2 threads {l2_ms:.2f} ms")
+        l2_ms, _ = ms_per_frame(learned.estimate_array, timing)
+        print(f"  learned (U-Net)        {l_ms:6.2f} / {l_cpu:5.2f} ms  ({l_cpu / c_cpu:.1f}x the classical's CPU); "
+              f"2 threads wall {l2_ms:.2f} ms")
     if args.plot:
         plot(args.plot, pairs, preds)
         print(f"wrote {args.plot}")
