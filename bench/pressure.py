@@ -133,8 +133,8 @@ def main() -> int:
     f_ms, f_cpu = ms_per_frame(full.estimate_array, timing)
     print(f"  classical              {c_ms:6.2f} / {c_cpu:5.2f} ms  (goal {GOAL_MS:.0f} ms: wall {GOAL_MS / c_ms:.1f}x "
           f"under)")
-    print(f"  classical, full res    {f_ms:6.2f} / {f_cpu:5.2f} ms  (reference; the 160x120 grid is {f_cpu / c_cpu:.1f}x "
-          f"less CPU)")
+    print(f"  classical, full res    {f_ms:6.2f} / {f_cpu:5.2f} ms  (reference; 160x120 grid: "
+          f"{f_cpu / c_cpu:.1f}x less CPU)")
     if learned is not None:
         import torch
 
