@@ -14,6 +14,8 @@ Run: python bench/synth.py [--workers 2] [--frames 7000] [--views 70] [--record]
 from __future__ import annotations
 
 import argparse
+import os
+import resource
 import tempfile
 import time
 from pathlib import Path
@@ -38,6 +40,13 @@ def reference_seconds(views: int, frames: int, width: int, height: int) -> float
     return time.perf_counter() - t
 
 
+def cpu_seconds() -> float:
+    """CPU time of this process and of its finished children (the worker pools), user + system."""
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
@@ -52,12 +61,13 @@ def main() -> None:
     print(f"reference (numpy noise for {args.views} x {args.width}x{args.height} + {args.frames} x 320x240 images): "
           f"{ref:.1f} s")
     print(f"{'object':<22} {'plan s':>7} {'stream s':>9} {'render ms':>10} {'gel ms/frame':>13} "
-          f"{'record s':>9} {'total s':>8} {'x ref':>6} {'x target':>9}")
+          f"{'record s':>9} {'total s':>8} {'cpu s':>7} {'x ref':>6} {'x target':>9}")
     for kind in args.kinds.split(","):
         obj = make_object(kind, 0, DESIGNS[kind])
         obj.bbox  # noqa: B018 - build-time work, not capture time
         cfg = CaptureConfig(seed=0, views=args.views, gelsight_frames=args.frames, image_width=args.width,
                             image_height=args.height, workers=args.workers)
+        c0 = cpu_seconds()
         t0 = time.perf_counter()
         plan = plan_capture(obj, cfg)
         t_plan = time.perf_counter() - t0
@@ -81,12 +91,14 @@ def main() -> None:
             t_stream = time.perf_counter() - t1
             t_record = float("nan")
         total = t_plan + t_stream
+        cpu = cpu_seconds() - c0
         render_ms = (last_cam - t1) / args.views * 1e3 if last_cam else float("nan")
         gel_ms = (t1 + t_stream - (first_gel or t1)) / plan.gelsight_frame_count * 1e3 if first_gel else float("nan")
         print(f"{obj.name:<22} {t_plan:7.1f} {t_stream:9.1f} {render_ms:10.0f} {gel_ms:13.2f} {t_record:9.1f} "
-              f"{total:8.1f} {total / ref:6.1f} {total / TARGET_S:9.2f}")
+              f"{total:8.1f} {cpu:7.1f} {total / ref:6.1f} {total / TARGET_S:9.2f}")
     print(f"target: one full capture <= {TARGET_S:.0f} s on 2 cores (x target <= 1.00 meets it); "
-          f"workers={args.workers}")
+          f"workers={args.workers}; load average now {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores "
+          f"(cpu s / 2 is the wall time two idle cores would need)")
 
 
 if __name__ == "__main__":

@@ -120,3 +120,15 @@ def test_true_tactile_field_orders_parts_as_the_paper_describes():
     assert true_tactile_response(plant, outside)[0] == 0.0
     pot_wall = np.array([[0.0, 0.0, 0.001]])  # the pot floor
     assert true_tactile_response(plant, pot_wall)[0] == pytest.approx(by_role["pot"][0])
+
+
+def test_true_field_grid_covers_the_object_with_part_levels():
+    from tactile_field_ros.synth.ground_truth import true_field_grid
+
+    obj = make_object("heavy", 2, "toolbox")
+    grid = true_field_grid(obj, (12, 10, 14))
+    assert grid.shape == (12, 10, 14) and grid.frame_id == "object"
+    inside = obj.sdf(grid.centres()) < 0
+    values = grid.values.ravel()
+    assert np.all(values[~inside] == 0) and np.all(values[inside] > 0)
+    assert set(np.round(np.unique(values[inside]), 6)) <= set(np.round(part_tactile_levels(obj), 6).tolist())

@@ -19,6 +19,7 @@ from tactile_field_ros.synth.gelsight_sim import plane_for_force, pressure_at, s
 from tactile_field_ros.synth.objects.base import SynthObject
 from tactile_field_ros.synth.press import PressConfig, PressPlan, plan_press, sample_press_points
 from tactile_field_ros.synth.tactile import P_MAX, effective_stiffness
+from tactile_field_ros.types import VoxelGrid
 
 #: sigma ramps from 0 at the surface to 1 this deep inside (metres).
 SIGMA_RAMP_M = 0.001
@@ -78,3 +79,18 @@ def true_tactile_response(obj: SynthObject, points: np.ndarray) -> np.ndarray:
     inside = dist.min(axis=1) < 0.0
     levels = part_tactile_levels(obj)
     return np.where(inside, levels[dist.argmin(axis=1)], 0.0)
+
+
+def true_field_grid(obj: SynthObject, shape: tuple[int, int, int] = (100, 100, 100), margin: float = 0.01,
+                    chunk: int = 200_000) -> VoxelGrid:
+    """The true tactile field sampled on a VoxelGrid over the object's bbox (+ ``margin`` metres), object frame.
+
+    Metric bounds keep this free of any normalization convention; a caller wanting the paper's
+    [-1, 1]^3 cube rescales the bounds it gets here.
+    """
+    lo, hi = obj.bbox
+    empty = VoxelGrid(np.zeros(shape, dtype=np.float32), lo - margin, hi + margin, frame_id="object")
+    centres = empty.centres()
+    values = np.concatenate([true_tactile_response(obj, centres[i:i + chunk])
+                             for i in range(0, centres.shape[0], chunk)])
+    return VoxelGrid(values.reshape(shape).astype(np.float32), empty.bounds_min, empty.bounds_max, frame_id="object")

@@ -130,7 +130,7 @@ def render_view(obj: SynthObject, intr: CameraIntrinsics, camera_in_world: Pose,
     cam_in_obj = object_in_world.inverse() @ camera_in_world
     r_co = cam_in_obj.rotation.as_matrix()
     dirs_obj = rows_times(dirs_cam, r_co.T)
-    hits = obj.raycast(cam_in_obj.position, dirs_obj)
+    hits = obj.raycast(cam_in_obj.position, dirs_obj, max_steps=cfg.max_steps)
     hit = hits.hit
     light_w = np.asarray(cfg.light_dir_world, dtype=np.float64)
     light_w = light_w / np.linalg.norm(light_w)

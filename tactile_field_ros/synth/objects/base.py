@@ -72,9 +72,9 @@ class SynthObject:
         """Index of the part nearest to (or containing) each point."""
         return self.part_distances(points).argmin(axis=1)
 
-    def raycast(self, origins: np.ndarray, dirs: np.ndarray, t_max: float = np.inf) -> RayHits:
+    def raycast(self, origins: np.ndarray, dirs: np.ndarray, t_max: float = np.inf, max_steps: int = 160) -> RayHits:
         """Nearest hits of unit rays given in the object frame."""
-        return raycast_parts(self.nodes, origins, dirs, t_max=t_max)
+        return raycast_parts(self.nodes, origins, dirs, t_max=t_max, max_steps=max_steps)
 
     def normals(self, points: np.ndarray, part: np.ndarray) -> np.ndarray:
         """Outward unit normals at surface points of the given parts."""
