@@ -131,4 +131,6 @@ def test_true_field_grid_covers_the_object_with_part_levels():
     inside = obj.sdf(grid.centres()) < 0
     values = grid.values.ravel()
     assert np.all(values[~inside] == 0) and np.all(values[inside] > 0)
-    assert set(np.round(np.unique(values[inside]), 6)) <= set(np.round(part_tactile_levels(obj), 6).tolist())
+    levels = part_tactile_levels(obj)
+    for v in np.unique(values[inside]):
+        assert np.isclose(levels, v, atol=1e-6).any()
