@@ -24,7 +24,10 @@ setup(
     name=PACKAGE,
     version="0.1.0",
     packages=find_packages(exclude=["test", "test.*", "bench", "bench.*"]),
-    package_data={"tactile_field_ros.model": ["weights/*.safetensors", "weights/*.json", "configs/*.yaml"]},
+    package_data={
+        "tactile_field_ros.model": ["weights/*.safetensors", "weights/*.json", "configs/*.yaml"],
+        "tactile_field_ros.sensors": ["weights/*.safetensors", "weights/*.json"],
+    },
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),

@@ -25,12 +25,12 @@ def _python_files(repo_root: Path) -> list[Path]:
     return [f for f in files if f.is_file()]
 
 
-@pytest.mark.parametrize("rules", ["E,F,W,I,B,UP", "D"], ids=["flake8", "pep257"])
-def test_ruff(repo_root: Path, rules: str) -> None:
+def test_ruff_flake8_and_pep257_rules(repo_root: Path) -> None:
+    """Run ruff with the repository's ruff.toml (E/F/W = flake8, D = pep257, plus isort, bugbear, pyupgrade)."""
     ruff = Path(sys.executable).parent / "ruff"
     if not ruff.exists():
         pytest.skip("ruff is not installed in this environment")
-    proc = subprocess.run([str(ruff), "check", "--select", rules, "--output-format", "concise", "."],
+    proc = subprocess.run([str(ruff), "check", "--output-format", "concise", "."],
                           cwd=repo_root, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 

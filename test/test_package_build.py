@@ -58,7 +58,8 @@ def test_colcon_discovers_an_ament_python_package(colcon_install: Path) -> None:
 
 def test_ament_index_marker_and_package_xml(colcon_install: Path) -> None:
     assert (colcon_install / "share/ament_index/resource_index/packages/tactile_field_ros").is_file()
-    assert "<build_type>ament_python</build_type>" in (colcon_install / "share/tactile_field_ros/package.xml").read_text()
+    package_xml = (colcon_install / "share/tactile_field_ros/package.xml").read_text()
+    assert "<build_type>ament_python</build_type>" in package_xml
 
 
 def test_executables_in_lib_pkg(colcon_install: Path, repo_root: Path) -> None:
