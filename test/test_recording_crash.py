@@ -74,9 +74,10 @@ def test_sigkill_keeps_every_complete_chunk_and_recover_cleans(tmp_path, repo_ro
     with RosbagsReader(out) as reader:
         assert sum(1 for _ in reader.messages()) == 20
         assert {c.topic for c in reader.connections} == {"/frames", "/idle"}
-    if shutil.which("pymcap-cli"):
-        doctor = subprocess.run(["pymcap-cli", "doctor", str(out)], capture_output=True, text=True, timeout=60)
-        assert doctor.returncode == 0 and "passed MCAP doctor checks" in doctor.stdout, doctor.stdout
+    if shutil.which("pymcap-cli") is None:
+        pytest.skip("pymcap-cli not installed: the recovered file was checked by our reader and rosbags only")
+    doctor = subprocess.run(["pymcap-cli", "doctor", str(out)], capture_output=True, text=True, timeout=60)
+    assert doctor.returncode == 0 and "passed MCAP doctor checks" in doctor.stdout, doctor.stdout
 
 
 def test_sigkill_while_writing_freely_leaves_a_prefix(tmp_path, repo_root):
