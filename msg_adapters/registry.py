@@ -27,7 +27,8 @@ from tactile_field_ros.types import (
     VoxelGrid,
 )
 
-__all__ = ["Conversion", "conversion", "conversions", "decode", "default_typename", "encode", "from_msg", "to_msg"]
+__all__ = ["Conversion", "conversion", "conversions", "decode", "default_typename", "encode", "from_msg", "to_msg",
+           "typename_of"]
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,12 @@ def _core_type_of(obj: Any) -> tuple[type, str | None]:
         names = sorted(k.__name__ for k in kinds)
         raise TypeError(f"core_obj: only a list of PoseSample has a message (TFMessage), got a list of {names}")
     return type(obj), None
+
+
+def typename_of(core_obj: Any) -> str:
+    """The ROS type a core object is published as by default (a list of PoseSample -> TFMessage)."""
+    core_type, implied = _core_type_of(core_obj)
+    return implied or default_typename(core_type)
 
 
 def to_msg(core_obj: Any, typename: str | None = None) -> Any:

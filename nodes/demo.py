@@ -16,6 +16,7 @@ Stages, each writing under ``out``:
 
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from collections.abc import Callable
@@ -119,8 +120,11 @@ def captures(out: Path, s: DemoSettings) -> tuple[list[Path], Path]:
     from nodes.cli import main as cli
 
     calib = out / "gelsight_calibration.safetensors"
-    cli(["calibrate-gelsight", "--synthetic-ball", str(out / "calibration_ball.mcap"), "--out", str(calib),
-         "--overwrite"])
+    with open(out / "calibration_report.txt", "w") as report, contextlib.redirect_stdout(report):
+        status = cli(["calibrate-gelsight", "--synthetic-ball", str(out / "calibration_ball.mcap"), "--out",
+                      str(calib), "--overwrite"])
+    if status != 0:
+        raise RuntimeError(f"GelSight calibration failed (see {out / 'calibration_report.txt'})")
     _say(f"[2/5] recorded {len(paths)} synthetic captures ({', '.join(p.stem for p in paths)}) and calibrated the "
          f"GelSight from ball presses")
     return paths, calib
@@ -164,4 +168,4 @@ def run_demo(out: str | Path, settings: DemoSettings | None = None,
     return summary
 
 
-__all__ = ["DemoSettings", "message_tour", "run_demo"]
+__all__ = ["DemoSettings", "captures", "fields", "message_tour", "run_demo"]

@@ -176,7 +176,7 @@ class LocalHost:
         if isinstance(payload, RawMessage):
             typename = payload.typename
         else:
-            typename = self._topic_types.get(topic) or registry.default_typename(type(payload))
+            typename = self._topic_types.get(topic) or registry.typename_of(payload)
         self._topic_types.setdefault(topic, typename)
         self._push(int(stamp), topic, typename, payload, origin=source)
 
