@@ -19,11 +19,10 @@ import time
 
 import numpy as np
 import ompl.base as ob
-import ompl.geometric as og
 
 from tactile_field_ros.planning.grid_field import GridField, path_length
-from tactile_field_ros.planning.ompl_setup import NoPathFoundError, OmplProblem, PlannerSettings, path_points, seed_ompl
-from tactile_field_ros.planning.rrt_star import PlanResult, check_query
+from tactile_field_ros.planning.ompl_setup import OmplProblem, PlannerSettings
+from tactile_field_ros.planning.rrt_star import PlanResult, check_query, solve_rrt_star
 from tactile_field_ros.types import VoxelGrid
 from tactile_field_ros.validation import ValidationError
 
@@ -75,39 +74,19 @@ def plan_path_cost_aware_detailed(
         pts = np.stack([s, g])
         d = path_length(pts)
         return PlanResult(pts, d, d, time.perf_counter() - t0, 0, int(vals.shape[0]), 1, 0.0, True)
-    deadline = t0 + settings.time_limit
-    rrt_deadline = t0 + settings.time_limit * (1.0 - (settings.simplify_fraction if settings.simplify else 0.0))
-    seed_ompl(settings.seed)
-    problem = OmplProblem(gf, tau_max, s, g, settings)
-    length_obj = ob.PathLengthOptimizationObjective(problem.si)
-    field_obj = FieldIntegralObjective(problem.si, gf)
-    objective = ob.MultiOptimizationObjective(problem.si)
-    objective.addObjective(length_obj, 1.0)
-    objective.addObjective(field_obj, float(lam))
-    # Keep the Python-side objectives alive as long as OMPL holds them.
-    problem.objectives = (length_obj, field_obj, objective)  # type: ignore[attr-defined]
-    if not problem.solve_rrt_star(objective, rrt_deadline, k_nearest=False):
-        raise NoPathFoundError(
-            f"no path from {s.tolist()} to {g.tolist()} avoiding field > {tau_max} within "
-            f"{settings.time_limit:.3g} s ({problem.iterations} RRT* iterations)"
-        )
-    path = og.PathGeometric(problem.solution())
-    raw = float(path.length())
-    if settings.simplify:
-        path = problem.simplify(path, deadline, objective)
-    pts = path_points(path)
-    mv = problem.motion_validator
-    return PlanResult(
-        points=pts,
-        length=path_length(pts),
-        raw_length=raw,
-        planning_time=time.perf_counter() - t0,
-        iterations=problem.iterations,
-        states_checked=mv.states_checked,
-        motions_checked=mv.motions_checked,
-        check_seconds=mv.seconds,
-        straight_line=False,
-    )
+
+    def objective(problem: OmplProblem) -> ob.OptimizationObjective:
+        length_obj = ob.PathLengthOptimizationObjective(problem.si)
+        field_obj = FieldIntegralObjective(problem.si, gf)
+        multi = ob.MultiOptimizationObjective(problem.si)
+        multi.addObjective(length_obj, 1.0)
+        multi.addObjective(field_obj, float(lam))
+        # Keep the Python-side objectives alive as long as OMPL holds them.
+        problem.objectives = (length_obj, field_obj, multi)  # type: ignore[attr-defined]
+        return multi
+
+    return solve_rrt_star(gf, tau_max, s, g, settings, t0, objective, k_nearest=False,
+                          simplify_with_objective=True, what=f"path avoiding field > {tau_max}")
 
 
 def plan_path_cost_aware(

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,20 +74,41 @@ def plan_path_detailed(
         pts = np.stack([s, g])
         length = path_length(pts)
         return PlanResult(pts, length, length, time.perf_counter() - t0, 0, int(vals.shape[0]), 1, 0.0, True)
+    return solve_rrt_star(gf, tau, s, g, settings, t0, lambda problem: ob.PathLengthOptimizationObjective(problem.si),
+                          what=f"collision-free path under tau={tau}")
+
+
+def solve_rrt_star(
+    gf: GridField,
+    tau: float,
+    s: np.ndarray,
+    g: np.ndarray,
+    settings: PlannerSettings,
+    t0: float,
+    make_objective: Callable[[OmplProblem], ob.OptimizationObjective],
+    *,
+    k_nearest: bool = True,
+    simplify_with_objective: bool = False,
+    what: str = "path",
+) -> PlanResult:
+    """RRT* under ``make_objective``, then simplification: the core both planners share.
+
+    States with field > ``tau`` are in collision; RRT* gets the budget less the simplifier's share.
+    """
     deadline = t0 + settings.time_limit
     rrt_deadline = t0 + settings.time_limit * (1.0 - (settings.simplify_fraction if settings.simplify else 0.0))
     seed_ompl(settings.seed)
     problem = OmplProblem(gf, tau, s, g, settings)
-    objective = ob.PathLengthOptimizationObjective(problem.si)
-    if not problem.solve_rrt_star(objective, rrt_deadline):
+    objective = make_objective(problem)
+    if not problem.solve_rrt_star(objective, rrt_deadline, k_nearest=k_nearest):
         raise NoPathFoundError(
-            f"no collision-free path from {s.tolist()} to {g.tolist()} under tau={tau} within "
-            f"{settings.time_limit:.3g} s ({problem.iterations} RRT* iterations)"
+            f"no {what} from {s.tolist()} to {g.tolist()} within {settings.time_limit:.3g} s "
+            f"({problem.iterations} RRT* iterations)"
         )
     path = og.PathGeometric(problem.solution())
     raw = float(path.length())
     if settings.simplify:
-        path = problem.simplify(path, deadline, None)
+        path = problem.simplify(path, deadline, objective if simplify_with_objective else None)
     pts = path_points(path)
     mv = problem.motion_validator
     return PlanResult(
