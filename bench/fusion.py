@@ -33,7 +33,7 @@ from tactile_field_ros.fusion.field import (  # noqa: E402
     tactile_field_on_grid,
 )
 from tactile_field_ros.fusion.grid import voxel_centres  # noqa: E402
-from tactile_field_ros.fusion.skin import skin_grid_points  # noqa: E402
+from tactile_field_ros.sensors.gelsight_mini import skin_grid_points  # noqa: E402
 
 RADII = np.array([0.8, 0.6, 0.5])
 OBJECT_SIZE_M = 0.2  # the cube's 2 units span ~20 cm

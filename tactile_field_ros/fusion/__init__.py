@@ -20,7 +20,7 @@ from tactile_field_ros.fusion.grid import (
 )
 from tactile_field_ros.fusion.ground_truth import GroundTruthField, build_ground_truth_field
 from tactile_field_ros.fusion.pose_sync import PoseBuffer, PoseBufferParams
-from tactile_field_ros.fusion.skin import skin_grid_points
+from tactile_field_ros.sensors.gelsight_mini import skin_grid_points
 
 __all__ = [
     "DEFAULT_EPS",

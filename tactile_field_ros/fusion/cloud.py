@@ -16,8 +16,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from tactile_field_ros.fusion.pose_sync import PoseBuffer
-from tactile_field_ros.fusion.skin import skin_grid_points
 from tactile_field_ros.geometry import Pose
+from tactile_field_ros.sensors.gelsight_mini import skin_grid_points
 from tactile_field_ros.types import PressureMap, TactileCloud
 from tactile_field_ros.validation import ValidationError, as_finite_array
 

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tactile_field_ros.validation import ValidationError
+
 #: Frame of the gel surface (see module docstring).
 SKIN_FRAME = "gelsight_skin"
 #: Sensing area of the Mini along x (columns) and y (rows), metres (GelSight Mini spec: 18.6 x 14.3 mm).
@@ -36,16 +38,22 @@ def cell_centres(count: int, extent: float) -> np.ndarray:
     return -extent / 2.0 + (np.arange(count) + 0.5) * (extent / count)
 
 
-def skin_grid_points(rows: int = GRID_ROWS, cols: int = GRID_COLS) -> np.ndarray:
-    """Centres of the pressure cells on the undeformed gel, (rows*cols, 3) in metres, ``gelsight_skin`` frame.
+def skin_grid_points(rows: int = GRID_ROWS, cols: int = GRID_COLS, width_m: float = SENSING_WIDTH_M,
+                     height_m: float = SENSING_HEIGHT_M) -> np.ndarray:
+    """Centres of the pressure cells on the undeformed gel (paper eq. 2), (rows*cols, 3) metres, ``gelsight_skin``.
 
     Point ``r * cols + c`` is the centre of cell (row r, column c), so ``values.reshape(-1)`` of a
-    (rows, cols) pressure map pairs with these points in order. z is 0 (the gel surface).
+    (rows, cols) pressure map pairs with these points in order. z is 0 (the gel surface). The
+    defaults are the Mini's; other sizes serve other sensors (and tests).
     """
-    if rows <= 0 or cols <= 0:
-        raise ValueError(f"skin_grid_points: rows and cols must be positive, got {rows}x{cols}")
-    ys = cell_centres(rows, SENSING_HEIGHT_M)
-    xs = cell_centres(cols, SENSING_WIDTH_M)
+    for name, value in (("rows", rows), ("cols", cols)):
+        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+            raise ValidationError(f"skin grid {name}: must be an integer >= 1, got {value!r}")
+    for name, value in (("width_m", width_m), ("height_m", height_m)):
+        if not (np.isfinite(value) and value > 0):
+            raise ValidationError(f"skin grid {name}: must be finite and > 0, got {value!r}")
+    ys = cell_centres(rows, height_m)
+    xs = cell_centres(cols, width_m)
     yy, xx = np.meshgrid(ys, xs, indexing="ij")
     return np.stack([xx.ravel(), yy.ravel(), np.zeros(rows * cols)], axis=1)
 
