@@ -73,6 +73,7 @@ class TrainConfig:
     seed: int = 0
     max_steps: int | None = None  # stop early (tests, smoke runs)
     max_minutes: float | None = None  # wall-clock budget; stops after the step that exceeds it
+    lr_schedule: str = "steps"  # "steps": cosine over the planned steps; "time": cosine over max_minutes of wall time
     checkpoint_every: int = 1  # epochs
     resume: bool | str = False  # True: out_dir/checkpoints/last; or an explicit checkpoint
     log_every: int = 1
@@ -87,6 +88,10 @@ class TrainConfig:
             v = getattr(self, key)
             if not isinstance(v, int) or v < 1:
                 raise ValidationError(f"train config {key}: must be a positive integer, got {v!r}")
+        if self.lr_schedule not in ("steps", "time"):
+            raise ValidationError(f"train config lr_schedule: expected 'steps' or 'time', got {self.lr_schedule!r}")
+        if self.lr_schedule == "time" and not (self.max_minutes and self.max_minutes > 0):
+            raise ValidationError("train config lr_schedule: 'time' needs a positive max_minutes")
         if not (self.lr > 0 and 0 < self.lr_min <= self.lr):
             raise ValidationError(f"train config lr/lr_min: need 0 < lr_min <= lr, got {self.lr}, {self.lr_min}")
         self.betas = tuple(self.betas)  # type: ignore[assignment]
@@ -174,12 +179,20 @@ def make_optimizer(model: TactileLRM, cfg: TrainConfig) -> torch.optim.AdamW:
                               {"params": no_decay, "weight_decay": 0.0}], lr=cfg.lr, betas=cfg.betas)
 
 
-def cosine_lr(step: int, total: int, cfg: TrainConfig) -> float:
-    """Cosine annealing lr -> lr_min over ``total`` steps (optional linear warm-up)."""
+def cosine_lr(step: int, total: int, cfg: TrainConfig, elapsed_s: float | None = None) -> float:
+    """Cosine annealing lr -> lr_min over ``total`` steps (optional linear warm-up).
+
+    With ``lr_schedule: time`` the cosine runs over the wall-clock budget (``elapsed_s`` of
+    ``max_minutes``) instead: on a shared CPU the step rate is not known in advance, and a schedule cut
+    off by the budget would end at a high learning rate.
+    """
     if cfg.warmup_steps and step < cfg.warmup_steps:
         return cfg.lr * (step + 1) / cfg.warmup_steps
-    span = max(1, total - cfg.warmup_steps)
-    t = min(1.0, (step - cfg.warmup_steps) / span)
+    if cfg.lr_schedule == "time" and elapsed_s is not None and cfg.max_minutes:
+        t = min(1.0, elapsed_s / (60.0 * cfg.max_minutes))
+    else:
+        span = max(1, total - cfg.warmup_steps)
+        t = min(1.0, (step - cfg.warmup_steps) / span)
     return cfg.lr_min + 0.5 * (cfg.lr - cfg.lr_min) * (1.0 + math.cos(math.pi * t))
 
 
@@ -319,7 +332,7 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
         for batch in loader:
             gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + step * world + rank)
             torch.manual_seed(cfg.seed * 7_919 + step * world + rank)  # stratified jitter, importance draws
-            lr = cosine_lr(step, total_steps, cfg)
+            lr = cosine_lr(step, total_steps, cfg, time.monotonic() - t_start)
             for group in optimizer.param_groups:
                 group["lr"] = lr
             origins, dirs, target_rgb = patch_rays(batch, cfg, gen, device)

@@ -1,15 +1,24 @@
 # Tiny model, photometric loss only: the baseline (the paper's "LRM" row). Paths are relative to this file.
+# Made by scripts/train_tiny.sh (same data, schedule and budget as tiny_tactile.yaml; only `mode` differs).
 model: tiny
 dataset: ../../../data/dataset
 out_dir: ../../../runs/tiny_photometric_only
 mode: photometric_only
-epochs: 20
+epochs: 100             # an upper bound: the wall-clock budget ends the run (lr_schedule: time)
+max_minutes: 29.0       # the issue's <= 30 min budget
+lr_schedule: time       # cosine over the 29 minutes, so it completes whatever the step rate
 batch_size: 4
-lr: 5.0e-3
-lr_min: 1.0e-4
+lr: 2.0e-3              # the paper's 5e-3 fine-tunes a pretrained LRM; from scratch: a lower peak + warm-up (untuned)
+lr_min: 1.0e-5
+warmup_steps: 100
+betas: [0.9, 0.95]
 freeze: []
 side_views: 2
-patch_size: 32
+patch_size: 16          # 16x16 patches of views resized to 16..64 px: 4x fewer rays than 32, more steps
+render_res_min: 16
+render_res_max: 64
+bg_color: [1.0, 1.0, 1.0]   # the dataset's rendered views have a white (segmented) background
 device: cpu
+num_threads: 1          # the two tiny runs train side by side on the 2 cores
 seed: 0
 name: tiny_photometric_only
