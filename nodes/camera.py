@@ -45,6 +45,9 @@ class CameraParams:
     synthetic_seed: int = param(0, "synthetic object seed", low=0, high=2**31 - 1)
     synthetic_views: int = param(120, "views on the orbit around the synthetic object", low=1, high=10000)
     max_frames: int = param(0, "stop publishing after this many frames (0: no limit)", low=0, high=10**9)
+    synthetic_background: str = param("white", "synthetic: white (segmented, what the predictor expects, as "
+                                       "OpenLRM removes backgrounds) or scene (table and backdrop)",
+                                       choices=("white", "scene"))
 
 
 class CameraNode(Component):
@@ -114,7 +117,11 @@ class CameraNode(Component):
         obj, home, views = self._world
         view = views[self.frames % len(views)]
         rng = np.random.default_rng([p.synthetic_seed, self.frames])
-        return render_view(obj, self.intrinsics, view, home, rng=rng).rgb, view
+        res = render_view(obj, self.intrinsics, view, home, rng=rng)
+        rgb = np.array(res.rgb, dtype=np.uint8, copy=True)
+        if p.synthetic_background == "white":
+            rgb[~res.silhouette.astype(bool)] = 255
+        return rgb, view
 
     def on_timer(self, now_ns: int) -> None:
         """Publish one image, its camera_info and (synthetic) pose."""

@@ -11,7 +11,6 @@ import numpy as np
 
 from nodes.field_predictor import DEFAULT_CHECKPOINT
 from nodes.fuse import recording_metadata
-from nodes.views import posed_views
 from tactile_field_ros.field_io import load_field, save_field
 from tactile_field_ros.fusion import UnitCubeTransform
 from tactile_field_ros.types import VoxelGrid
@@ -30,9 +29,8 @@ def _transform(meta: dict[str, Any]) -> UnitCubeTransform:
 
 
 def prediction_stage(recordings: list[Path], field_files: list[Path], out: Path, s: Any) -> dict[str, Any]:
-    """Predict each object's field from its first posed image with the shipped model; metrics over tau."""
-    import cv2
-
+    """Predict each object's field from one segmented view with the shipped model; metrics over tau."""
+    from nodes.dataset_builder import rendered_views
     from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
     from tactile_field_ros.evaluation.plots import plot_field, plot_metrics_vs_tau
     from tactile_field_ros.model.checkpoint import load_checkpoint
@@ -45,14 +43,11 @@ def prediction_stage(recordings: list[Path], field_files: list[Path], out: Path,
     for rec, ffile in zip(recordings, field_files):
         gt, meta = load_field(ffile)
         rmeta = recording_metadata(rec)
-        views = posed_views(rec, clock_offset_ns=int(rmeta.get("mocap", {}).get("clock_offset_ns", 0)),
-                            transform=_transform(meta))
-        h, w = views.images.shape[1:3]
-        image = cv2.resize(views.images[0], (size, size), interpolation=cv2.INTER_AREA)
-        k = views.intrinsics[0].copy()
-        k[0] *= size / w
-        k[1] *= size / h
-        values = predict_field(model, image, SourceCamera(views.c2w[0], k, size, size), gt.shape)
+        # One segmented evaluation-sphere render (the paper scores NeRF renders of the object).
+        images, c2w, ks = rendered_views(rmeta, _transform(meta), 1, size, seed=s.seed)
+        image = images[0].transpose(1, 2, 0)
+        camera = SourceCamera(c2w[0], ks[0], size, size)
+        values = predict_field(model, image, camera, gt.shape)
         pred = VoxelGrid.unit_cube(values, gt.frame_id, gt.stamp)
         save_field(out / f"{rec.stem}.npz", pred, {"method": "ours", "kind": meta.get("kind"), "source": str(rec)})
         plot_field(pred, out / f"{rec.stem}.png", title=f"predicted S(x): {rec.stem}")
