@@ -52,7 +52,7 @@ class EvalParams:
     """What to evaluate and how much of it."""
 
     baseline: str | None = str(DEFAULT_BASELINE)  # photometric-only checkpoint; None: skip that row
-    views: int = 120  # input views per held-out object (the paper's 120); capped by the dataset's
+    views: int = 120  # input views per held-out object (the paper's 120), evenly spread; capped by the dataset's
     taus: tuple[float, ...] = EVAL_TAUS
     occupancy_sigma: float | None = None  # None: choose on training objects
     calibration_views: int = 4  # per training object, for the occupancy level
@@ -193,7 +193,9 @@ def evaluate(checkpoint: str | os.PathLike[str], dataset: str | os.PathLike[str]
     if not entries:
         raise ValidationError(f"dataset {dataset}: no held-out (test) objects")
     n_views = min(params.views, int(manifest["views"]))
-    views = list(range(n_views))
+    # evenly spread over the stored views (the evaluation sphere is ordered by elevation)
+    views = sorted({int(v) for v in np.linspace(0, int(manifest["views"]) - 1, n_views).round()})
+    n_views = len(views)
 
     sigma, sigma_scores = params.occupancy_sigma, {}
     t0 = time.perf_counter()

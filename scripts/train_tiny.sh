@@ -4,11 +4,11 @@
 #
 # The run that made the shipped tiny checkpoints, end to end, on 2 CPU cores:
 #   synth (40 objects, 2 processes) -> calibrate-gelsight -> build-dataset (32 train / 8 held out, 120 rendered
-#   views of 64x64, 100^3 ground truth) -> train photometric-only and tactile side by side (29 min each, one
-#   core each) -> evaluate (8 held-out objects x EVAL_VIEWS views) -> copy checkpoints + report to
-#   tactile_field_ros/model/weights/.
+#   views of 64x64, 100^3 ground truth) -> train photometric-only (24 min, one core) and, on the other core,
+#   ours = its first-epoch checkpoint fine-tuned with the full loss (17 min) -> evaluate (8 held-out objects x
+#   EVAL_VIEWS views) -> copy checkpoints + report to tactile_field_ros/model/weights/.
 # Idempotent: every stage is skipped when its output exists (delete it to redo that stage).
-# Environment: DATA (default <repo>/data), RUNS (default <repo>/runs), EVAL_VIEWS (default 120),
+# Environment: DATA (default <repo>/data), RUNS (default <repo>/runs), EVAL_VIEWS (default 60: 120 takes ~25 min on 2 cores),
 #              OBJECTS (default 40), GELSIGHT_FRAMES (default 2000), VIEWS (default 120), SHIP (default 1).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -19,7 +19,7 @@ RUNS="${RUNS:-$ROOT/runs}"
 OBJECTS="${OBJECTS:-40}"
 GELSIGHT_FRAMES="${GELSIGHT_FRAMES:-2000}"
 VIEWS="${VIEWS:-120}"
-EVAL_VIEWS="${EVAL_VIEWS:-120}"
+EVAL_VIEWS="${EVAL_VIEWS:-60}"
 SHIP="${SHIP:-1}"
 REC="$DATA/recordings"
 DATASET="$DATA/dataset"
@@ -65,16 +65,31 @@ if [ "$DATASET" != "$ROOT/data/dataset" ] && [ ! -e "$ROOT/data/dataset" ]; then
   mkdir -p "$ROOT/data" && ln -s "$DATASET" "$ROOT/data/dataset"
 fi
 
-# 4. the two runs side by side, one core each, same budget
-pids=()
-for name in tiny_photometric_only tiny_tactile; do
-  if [ ! -f "$RUNS/$name/$name.safetensors" ]; then
-    stamp "train $name"
-    tactile-field train "$CONFIGS/$name.yaml" --out-dir "$RUNS/$name" --no-progress > "$RUNS/$name.log" 2>&1 &
-    pids+=($!)
-  fi
-done
-for p in "${pids[@]}"; do wait "$p"; done
+# 4. photometric-only from scratch (24 min, one core); ours fine-tunes its first-epoch checkpoint with the
+#    full loss and the paper's freezing (17 min, the other core), as the paper fine-tunes a pretrained LRM
+BASE="$RUNS/tiny_photometric_only"
+PRETRAIN="$BASE/pretrain"
+base_pid=""
+if [ ! -f "$BASE/tiny_photometric_only.safetensors" ]; then
+  stamp "train tiny_photometric_only"
+  tactile-field train "$CONFIGS/tiny_photometric_only.yaml" --out-dir "$BASE" --no-progress > "$RUNS/tiny_photometric_only.log" 2>&1 &
+  base_pid=$!
+fi
+if [ ! -f "$RUNS/tiny_tactile/tiny_tactile.safetensors" ]; then
+  until [ -f "$PRETRAIN.json" ]; do  # the first epoch's checkpoint, copied once complete
+    if [ -f "$BASE/checkpoints/last.json" ]; then
+      sleep 2
+      cp "$BASE/checkpoints/last.safetensors" "$PRETRAIN.safetensors" && cp "$BASE/checkpoints/last.json" "$PRETRAIN.json"
+    elif [ -n "$base_pid" ] && ! kill -0 "$base_pid" 2>/dev/null; then
+      echo "photometric-only run ended without a checkpoint" >&2; exit 1
+    else
+      sleep 5
+    fi
+  done
+  stamp "train tiny_tactile (from $PRETRAIN)"
+  tactile-field train "$CONFIGS/tiny_tactile.yaml" --out-dir "$RUNS/tiny_tactile" --no-progress > "$RUNS/tiny_tactile.log" 2>&1
+fi
+[ -n "$base_pid" ] && wait "$base_pid"
 
 # 5. evaluation on the held-out objects
 EVAL="$RUNS/evaluation"

@@ -34,7 +34,6 @@ from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import write_dataset
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.toy_data import look_at_c2w, toy_object_samples
-from tactile_field_ros.model.training import cosine_lr, load_train_config
 from tactile_field_ros.types import ValidationError
 
 MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
@@ -100,16 +99,6 @@ def test_projection_puts_a_voxel_where_the_camera_sees_it(tmp_path) -> None:
     assert np.abs(hit.mean(0) - [v, u]).max() < 1.5
     rows = [QualitativeRow("a", np.zeros((32, 32, 3), np.uint8), c2w, k, {"gt": field, "ours": field})]
     assert plot_qualitative(rows, tmp_path / "q.png").stat().st_size > 1000
-
-
-def test_time_schedule_completes_the_cosine(tmp_path) -> None:
-    cfg = load_train_config({"dataset": str(tmp_path), "out_dir": str(tmp_path), "lr": 1e-3, "lr_min": 1e-5,
-                             "max_minutes": 10.0, "lr_schedule": "time"})
-    assert cosine_lr(50, 10**6, cfg, elapsed_s=0.0) == pytest.approx(1e-3)
-    assert cosine_lr(50, 10**6, cfg, elapsed_s=300.0) == pytest.approx(0.5 * (1e-3 + 1e-5))
-    assert cosine_lr(50, 10**6, cfg, elapsed_s=900.0) == pytest.approx(1e-5)
-    with pytest.raises(ValidationError, match="max_minutes"):
-        load_train_config({"dataset": "d", "out_dir": "o", "lr_schedule": "time"})
 
 
 def test_evaluate_report_matches_its_field_files(toy, tmp_path) -> None:

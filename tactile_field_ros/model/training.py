@@ -55,6 +55,7 @@ class TrainConfig:
     warmup_steps: int = 0
     betas: tuple[float, float] = (0.9, 0.95)
     weight_decay: float = 0.05  # OpenLRM's value (the paper gives none); no decay on biases/norms
+    lr_multipliers: dict[str, float] = field(default_factory=dict)  # parameter-name prefix -> lr factor
     grad_clip: float = 1.0
     freeze: list[str] = field(default_factory=lambda: list(PAPER_FROZEN))
     loss: dict[str, Any] = field(default_factory=dict)  # LossWeights overrides
@@ -169,14 +170,31 @@ def apply_freeze(model: TactileLRM, prefixes: list[str]) -> list[str]:
     return trainable
 
 
+def _lr_factor(name: str, multipliers: dict[str, float]) -> float:
+    for pre, factor in multipliers.items():
+        if name == pre or name.startswith(pre + "."):
+            return float(factor)
+    return 1.0
+
+
 def make_optimizer(model: TactileLRM, cfg: TrainConfig) -> torch.optim.AdamW:
-    """AdamW with betas from the config; biases, norms and 1-d gains get no weight decay (OpenLRM)."""
-    decay, no_decay = [], []
-    for _, p in model.named_parameters():
+    """AdamW with betas from the config; biases, norms and 1-d gains get no weight decay (OpenLRM).
+
+    ``lr_multipliers`` scale the learning rate of parameters by name prefix (each group keeps its factor
+    in ``lr_factor``; the schedule sets ``lr = schedule * lr_factor``). Trained from scratch, the triplane
+    query tokens (``pos_embed``) are the only position-specific input of the transformer and learn too
+    slowly at the base rate: without a higher rate the tiny model's field stays position-independent.
+    """
+    for pre in cfg.lr_multipliers:
+        if not any(n == pre or n.startswith(pre + ".") for n, _ in model.named_parameters()):
+            raise ValidationError(f"train config lr_multipliers: {pre!r} matches no parameter")
+    groups: dict[tuple[bool, float], list[torch.nn.Parameter]] = {}
+    for name, p in model.named_parameters():
         if p.requires_grad:
-            (no_decay if p.dim() < 2 else decay).append(p)
-    return torch.optim.AdamW([{"params": decay, "weight_decay": cfg.weight_decay},
-                              {"params": no_decay, "weight_decay": 0.0}], lr=cfg.lr, betas=cfg.betas)
+            groups.setdefault((p.dim() < 2, _lr_factor(name, cfg.lr_multipliers)), []).append(p)
+    return torch.optim.AdamW([{"params": ps, "weight_decay": 0.0 if no_decay else cfg.weight_decay,
+                               "lr_factor": factor, "lr": cfg.lr * factor}
+                              for (no_decay, factor), ps in sorted(groups.items())], lr=cfg.lr, betas=cfg.betas)
 
 
 def cosine_lr(step: int, total: int, cfg: TrainConfig, elapsed_s: float | None = None) -> float:
@@ -334,7 +352,7 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
             torch.manual_seed(cfg.seed * 7_919 + step * world + rank)  # stratified jitter, importance draws
             lr = cosine_lr(step, total_steps, cfg, time.monotonic() - t_start)
             for group in optimizer.param_groups:
-                group["lr"] = lr
+                group["lr"] = lr * group.get("lr_factor", 1.0)
             origins, dirs, target_rgb = patch_rays(batch, cfg, gen, device)
             use_field = cfg.mode == "tactile"
             with torch.autocast(device_type=device.type, dtype=torch.bfloat16, enabled=cfg.amp):

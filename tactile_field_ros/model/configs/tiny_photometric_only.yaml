@@ -5,10 +5,11 @@ dataset: ../../../data/dataset
 out_dir: ../../../runs/tiny_photometric_only
 mode: photometric_only
 epochs: 100             # an upper bound: the wall-clock budget ends the run (lr_schedule: time)
-max_minutes: 29.0       # the issue's <= 30 min budget
-lr_schedule: time       # cosine over the 29 minutes, so it completes whatever the step rate
+max_minutes: 24.0       # within the issue's <= 30 min budget (what the session had left)
+lr_schedule: time       # cosine over the 24 minutes, so it completes whatever the step rate
 batch_size: 4
-lr: 2.0e-3              # the paper's 5e-3 fine-tunes a pretrained LRM; from scratch: a lower peak + warm-up (untuned)
+lr: 1.0e-3              # the paper's 5e-3 fine-tunes a pretrained LRM; from scratch: a lower peak + warm-up
+lr_multipliers: {pos_embed: 10.0}   # triplane query tokens at 1e-2: at the base rate the field stayed position-independent
 lr_min: 1.0e-5
 warmup_steps: 100
 betas: [0.9, 0.95]

@@ -1,0 +1,60 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Training knobs added for CPU budgets: the wall-clock cosine and per-parameter learning-rate factors."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from tactile_field_ros.model.checkpoint import load_checkpoint
+from tactile_field_ros.model.dataset import write_dataset
+from tactile_field_ros.model.network import TactileLRM
+from tactile_field_ros.model.toy_data import toy_object_samples
+from tactile_field_ros.model.training import cosine_lr, load_train_config, make_optimizer, train
+from tactile_field_ros.types import ValidationError
+
+MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
+         "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
+         "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
+
+
+def test_time_schedule_completes_the_cosine(tmp_path) -> None:
+    cfg = load_train_config({"dataset": str(tmp_path), "out_dir": str(tmp_path), "lr": 1e-3, "lr_min": 1e-5,
+                             "max_minutes": 10.0, "lr_schedule": "time"})
+    assert cosine_lr(50, 10**6, cfg, elapsed_s=0.0) == pytest.approx(1e-3)
+    assert cosine_lr(50, 10**6, cfg, elapsed_s=300.0) == pytest.approx(0.5 * (1e-3 + 1e-5))
+    assert cosine_lr(50, 10**6, cfg, elapsed_s=900.0) == pytest.approx(1e-5)
+    with pytest.raises(ValidationError, match="max_minutes"):
+        load_train_config({"dataset": "d", "out_dir": "o", "lr_schedule": "time"})
+
+
+def test_lr_multipliers_scale_only_the_named_parameters(tmp_path) -> None:
+    from tactile_field_ros.model.config import get_config
+
+    model = TactileLRM(get_config(MICRO))
+    cfg = load_train_config({"dataset": "d", "out_dir": "o", "lr": 1e-3, "freeze": [],
+                             "lr_multipliers": {"pos_embed": 10.0}})
+    opt = make_optimizer(model, cfg)
+    by_id = {id(p): g for g in opt.param_groups for p in g["params"]}
+    assert by_id[id(model.pos_embed)]["lr"] == pytest.approx(1e-2)
+    assert by_id[id(model.encoder.model.pos_embed)]["lr"] == pytest.approx(1e-3)  # a prefix, not a substring
+    assert sum(len(g["params"]) for g in opt.param_groups) == len(list(model.parameters()))
+    with pytest.raises(ValidationError, match="lr_multipliers"):
+        make_optimizer(model, load_train_config({"dataset": "d", "out_dir": "o", "lr_multipliers": {"nope": 2}}))
+
+
+def test_training_applies_factors_and_resumes(tmp_path) -> None:
+    write_dataset(tmp_path / "ds", toy_object_samples(3, views=3, image_size=16, grid=(8, 8, 8)), progress=False)
+    cfg = {"dataset": str(tmp_path / "ds"), "out_dir": str(tmp_path / "run"), "model": MICRO, "epochs": 2,
+           "batch_size": 2, "patch_size": 8, "voxel_samples": 64, "freeze": [], "progress": False, "num_threads": 1,
+           "lr": 1e-3, "lr_min": 1e-3, "lr_multipliers": {"pos_embed": 10.0}, "max_steps": 2, "name": "m"}
+    path = train(cfg)
+    rows = [json.loads(x) for x in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    assert [r["step"] for r in rows] == [1, 2] and rows[0]["lr"] == pytest.approx(1e-3)
+    assert load_checkpoint(path)[0].pos_embed.requires_grad
+    train({**cfg, "max_steps": 3, "resume": True})  # the optimizer state of the factor groups loads back
+    rows = [json.loads(x) for x in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    assert rows[-1]["step"] == 3
+
