@@ -107,6 +107,8 @@ if [ "$SHIP" = "1" ]; then
     cp "$RUNS/$name/metrics.jsonl" "$WEIGHTS/evaluation/${name}_train_log.jsonl"
   done
   cp "$EVAL/metrics.json" "$EVAL/metrics_vs_tau.png" "$EVAL/qualitative.png" "$WEIGHTS/evaluation/"
+  # the numbers part of EVALUATION.md (below its "<!-- generated -->" line) is rewritten from these files
+  python bench/train_tiny.py --runs "$RUNS" --dataset "$DATASET" --markdown "$WEIGHTS/EVALUATION.md"
   stamp "shipped to $WEIGHTS ($(du -ch "$WEIGHTS"/*.safetensors | tail -1 | cut -f1))"
 fi
 stamp "done"
