@@ -19,7 +19,6 @@ from __future__ import annotations
 import contextlib
 import json
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -146,8 +145,7 @@ def fields(recordings: list[Path], calibration: Path, out: Path, s: DemoSettings
     return written
 
 
-def run_demo(out: str | Path, settings: DemoSettings | None = None,
-             stages: tuple[Callable[..., Any], ...] | None = None) -> dict[str, Any]:
+def run_demo(out: str | Path, settings: DemoSettings | None = None) -> dict[str, Any]:
     """Run every stage under ``out`` and return (and write) the summary."""
     s = settings or DemoSettings()
     out = Path(out)

@@ -71,11 +71,53 @@ class RecorderSink:
         self.recorder.close()
 
 
-def main() -> int:
-    """``ros2 run tactile_field_ros recorder``: points at the standard rosbag2 recorder."""
+def main(argv: list[str] | None = None) -> int:
+    """``ros2 run tactile_field_ros recorder --ros-args -p path:=out.mcap -p topics:="a,b"``.
+
+    Subscribes to the wanted topics as serialized (raw) messages, so bytes go to the file unchanged, and
+    picks up topics that appear later (checked every second). ``topics`` empty records every topic.
+    Equivalent to ``ros2 bag record -s mcap``; it exists so one parameter file can describe a capture.
+    Not exercised by the test suite (no rclpy here): the sink above is what the tests cover.
+    """
     import sys
 
-    print("recorder: on a ROS 2 workstation record with `ros2 bag record -s mcap <topics>`; our MCAP files and "
-          "rosbag2's are interchangeable. Without ROS, `tactile-field run PARAMS --record OUT.mcap` records.",
-          file=sys.stderr)
+    try:
+        import rclpy
+        from rclpy.qos import qos_profile_sensor_data
+    except ImportError:
+        print("recorder: rclpy is not available; without ROS record with `tactile-field run PARAMS --record OUT`",
+              file=sys.stderr)
+        return 1
+    from msg_adapters.typestore import has_type, msg_class
+
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    node = rclpy.create_node("recorder")
+    path = node.declare_parameter("path", "recording.mcap").value
+    wanted = {t for t in str(node.declare_parameter("topics", "").value).split(",") if t}
+    recorder = McapRecorder(path)
+    subscribed: set[str] = set()
+
+    def discover() -> None:
+        for topic, types in node.get_topic_names_and_types():
+            if topic in subscribed or (wanted and topic not in wanted) or not types or not has_type(types[0]):
+                continue
+            recorder.add_topic(topic, types[0], "sensor")
+            node.create_subscription(
+                msg_class(types[0]), topic,
+                lambda data, t=topic: recorder.write(t, node.get_clock().now().nanoseconds, bytes(data)),
+                qos_profile_sensor_data, raw=True)
+            subscribed.add(topic)
+            node.get_logger().info(f"recording {topic} ({types[0]})")
+
+    discover()
+    node.create_timer(1.0, discover)
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        recorder.close()
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
     return 0

@@ -12,7 +12,6 @@ The field (paper eq. 5, voxelized on the normalized cube) is published latched e
 from __future__ import annotations
 
 import collections
-import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -178,11 +177,6 @@ class TactileFusionNode(Component):
                       dropped, dict(self.frames_dropped), len(self._pending))
         if self.sigma is not None and self.frames_fused:
             self.publish_field()
-
-
-def params_dict(params: FusionParams) -> dict[str, Any]:
-    """The parameters as plain data (for field-file metadata)."""
-    return dataclasses.asdict(params)
 
 
 def main() -> int:

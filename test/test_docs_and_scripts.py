@@ -38,8 +38,9 @@ def test_every_readme_subcommand_exists_with_help(repo_root: Path) -> None:
     table = (repo_root / "README.md").read_text().split("## The `tactile-field` tool", 1)[1].split("\n## ", 1)[0]
     listed = re.findall(r"^\| `([a-z-]+)", table, re.M)
     assert set(listed) <= set(sub.choices), set(listed) - set(sub.choices)
+    helps = {a.dest: a.help for a in sub._choices_actions}
     for name, p in sub.choices.items():
-        assert p.description or p.format_help(), name
+        assert p.description and helps.get(name), f"{name}: needs a description and a one-line help"
 
 
 @pytest.mark.parametrize("name", ["capture.yaml", "replay.yaml", "inference.yaml", "synthetic_inference.yaml"])
