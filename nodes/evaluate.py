@@ -242,7 +242,9 @@ def evaluate(checkpoint: str | os.PathLike[str], dataset: str | os.PathLike[str]
                                        out / "metrics_vs_tau.png",
                                        title=f"{len(entries)} held-out objects x {n_views} views"))]
     if rows:
-        figures.append(str(plot_qualitative(rows, out / "qualitative.png")))
+        # voxels above the lowest tau only: a network's softplus density is never exactly 0, and at
+        # min_value 0 the figure showed the shell of its faint haze filling the box instead of the field
+        figures.append(str(plot_qualitative(rows, out / "qualitative.png", min_value=min(params.taus))))
     report: dict[str, Any] = {
         **json_ready(summary),
         "taus": list(params.taus),

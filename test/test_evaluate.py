@@ -101,6 +101,19 @@ def test_projection_puts_a_voxel_where_the_camera_sees_it(tmp_path) -> None:
     assert plot_qualitative(rows, tmp_path / "q.png").stat().st_size > 1000
 
 
+def test_projection_sees_through_a_faint_haze_above_min_value() -> None:
+    """A network's softplus field is never 0: a 1e-4 haze over the whole box must not hide its core."""
+    field = np.full((20, 20, 20), 1e-4, np.float32)
+    field[8:12, 8:12, 8:12] = 0.6
+    c2w = look_at_c2w(np.array([0.0, 0.0, 3.0]))
+    k = np.array([[32.0, 0, 16], [0, 32, 16], [0, 0, 1]])
+    hazy = project_field(field, c2w, k, 32, 32, scale=1)
+    assert np.nanmax(hazy) == pytest.approx(1e-4)  # at min_value 0 the box's outer shell is all one sees
+    clear = project_field(field, c2w, k, 32, 32, min_value=0.005, scale=1)
+    seen = clear[np.isfinite(clear)]
+    assert seen.size and np.allclose(seen, 0.6)
+
+
 def test_evaluate_report_matches_its_field_files(toy, tmp_path) -> None:
     root, (ours, base) = toy
     params = EvalParams(baseline=str(base), views=1, taus=TAUS, workers=1, calibration_views=1)

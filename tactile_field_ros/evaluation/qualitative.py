@@ -93,7 +93,8 @@ def plot_qualitative(rows: Sequence[QualitativeRow], path: str | os.PathLike[str
         ax.set_xticks([])
         ax.set_yticks([])
     if im is not None:
-        fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.6, label="S(x)")
+        label = "S(x)" if min_value <= 0 else f"S(x), voxels with S > {min_value:g}"
+        fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.6, label=label)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)
