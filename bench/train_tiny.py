@@ -31,6 +31,17 @@ def training_summary(run: Path) -> dict:
             "first100": {k: sum(r[k] for r in rows[:100]) / min(100, len(rows)) for k in keys}, "config": cfg}
 
 
+def chain_note(train: dict[str, dict]) -> str:
+    """One line on ours' whole budget when it fine-tunes the photometric-only run (its minutes add up)."""
+    ours, base = train["tiny_tactile"], train["tiny_photometric_only"]
+    init = str(ours["config"].get("init") or "")
+    if not init.rstrip("/").endswith("tiny_photometric_only"):
+        return f"ours starts from {init or 'scratch'}; minutes are each run's own."
+    return (f"Ours' {ours['minutes']:.1f} min are its fine-tune of the finished photometric-only run: "
+            f"{base['minutes'] + ours['minutes']:.1f} min of wall time for ours in all "
+            f"({base['config'].get('num_threads')} + {ours['config'].get('num_threads')} threads).")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", type=Path, default=Path("runs"))
@@ -79,7 +90,8 @@ def main() -> None:
         f"baseline occupancy level sigma = {report['occupancy']['sigma_threshold']:g} "
         f"(chosen on training objects: {report['occupancy']['candidates_mean_iou']}).", "",
         "## Per tau", "", *per_tau, "",
-        "## Training (same dataset, config and budget; only the loss differs)", "", *tr_lines, "",
+        "## Training (same dataset; ours fine-tunes the photometric-only run, see its config's init)", "",
+        *tr_lines, "", chain_note(train), "",
         f"Dataset: {len(manifest['objects'])} objects ({counts['train']} train {kinds['train']}, {counts['test']} "
         f"held out {kinds['test']}), {manifest['views']} views of {manifest['image_size']}, grid "
         f"{manifest['grid_shape']}; skipped recordings: {manifest['extra'].get('skipped', [])}.", "",

@@ -4,8 +4,8 @@
 #
 # The run that made the shipped tiny checkpoints, end to end, on 2 CPU cores:
 #   synth (40 objects, 2 processes) -> calibrate-gelsight -> build-dataset (32 train / 8 held out, 120 rendered
-#   views of 64x64, 100^3 ground truth) -> train photometric-only (24 min, one core) and, on the other core,
-#   ours = its first-epoch checkpoint fine-tuned with the full loss (17 min) -> evaluate (8 held-out objects x
+#   views of 64x64, 100^3 ground truth) -> train photometric-only (24 min, one core), then
+#   ours = that checkpoint fine-tuned with the full loss (6 min, two cores) -> evaluate (8 held-out objects x
 #   EVAL_VIEWS views) -> copy checkpoints + report to tactile_field_ros/model/weights/.
 # Idempotent: every stage is skipped when its output exists (delete it to redo that stage).
 # Environment: DATA (default <repo>/data), RUNS (default <repo>/runs), EVAL_VIEWS (default 60: 120 takes ~25 min on 2 cores),
@@ -65,31 +65,18 @@ if [ "$DATASET" != "$ROOT/data/dataset" ] && [ ! -e "$ROOT/data/dataset" ]; then
   mkdir -p "$ROOT/data" && ln -s "$DATASET" "$ROOT/data/dataset"
 fi
 
-# 4. photometric-only from scratch (24 min, one core); ours fine-tunes its first-epoch checkpoint with the
-#    full loss and the paper's freezing (17 min, the other core), as the paper fine-tunes a pretrained LRM
+# 4. photometric-only from scratch (24 min, one core: the baseline), then ours = that checkpoint fine-tuned with
+#    the full loss and the paper's freezing (6 min, both cores), as the paper fine-tunes a pretrained LRM:
+#    30 min of wall time for ours in all
 BASE="$RUNS/tiny_photometric_only"
-PRETRAIN="$BASE/pretrain"
-base_pid=""
 if [ ! -f "$BASE/tiny_photometric_only.safetensors" ]; then
   stamp "train tiny_photometric_only"
-  tactile-field train "$CONFIGS/tiny_photometric_only.yaml" --out-dir "$BASE" --no-progress > "$RUNS/tiny_photometric_only.log" 2>&1 &
-  base_pid=$!
+  tactile-field train "$CONFIGS/tiny_photometric_only.yaml" --out-dir "$BASE" --no-progress > "$RUNS/tiny_photometric_only.log" 2>&1
 fi
 if [ ! -f "$RUNS/tiny_tactile/tiny_tactile.safetensors" ]; then
-  until [ -f "$PRETRAIN.json" ]; do  # the first epoch's checkpoint, copied once complete
-    if [ -f "$BASE/checkpoints/last.json" ]; then
-      sleep 2
-      cp "$BASE/checkpoints/last.safetensors" "$PRETRAIN.safetensors" && cp "$BASE/checkpoints/last.json" "$PRETRAIN.json"
-    elif [ -n "$base_pid" ] && ! kill -0 "$base_pid" 2>/dev/null; then
-      echo "photometric-only run ended without a checkpoint" >&2; exit 1
-    else
-      sleep 5
-    fi
-  done
-  stamp "train tiny_tactile (from $PRETRAIN)"
+  stamp "train tiny_tactile (from $BASE/tiny_photometric_only)"
   tactile-field train "$CONFIGS/tiny_tactile.yaml" --out-dir "$RUNS/tiny_tactile" --no-progress > "$RUNS/tiny_tactile.log" 2>&1
 fi
-[ -n "$base_pid" ] && wait "$base_pid"
 
 # 5. evaluation on the held-out objects
 EVAL="$RUNS/evaluation"

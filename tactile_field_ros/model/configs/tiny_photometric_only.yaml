@@ -1,5 +1,5 @@
 # Tiny model, photometric loss only: the baseline (the paper's "LRM" row). Paths are relative to this file.
-# Made by scripts/train_tiny.sh (same data, schedule and budget as tiny_tactile.yaml; only `mode` differs).
+# Made by scripts/train_tiny.sh; ours (tiny_tactile.yaml) fine-tunes this run with the full loss.
 model: tiny
 dataset: ../../../data/dataset
 out_dir: ../../../runs/tiny_photometric_only
@@ -20,6 +20,6 @@ render_res_min: 16
 render_res_max: 64
 bg_color: [1.0, 1.0, 1.0]   # the dataset's rendered views have a white (segmented) background
 device: cpu
-num_threads: 1          # the two tiny runs train side by side on the 2 cores
+num_threads: 1          # as the shipped run (it trained beside an earlier ours run); ours then gets both cores
 seed: 0
 name: tiny_photometric_only
