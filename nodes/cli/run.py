@@ -6,7 +6,8 @@ from __future__ import annotations
 
 import argparse
 
-from nodes.graph_runner import format_stats, run_graph
+from nodes.cli._graph_cli import add_graph_options, print_graph_run, selected_nodes
+from nodes.graph_runner import run_graph
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,10 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("params", help="ROS 2 parameter YAML (e.g. params/synthetic_inference.yaml)")
     p.add_argument("--recording", action="append", default=[], help="MCAP recording to replay into the graph")
     p.add_argument("--duration", type=float, default=2.0, help="simulated seconds to run timers for (default 2)")
-    p.add_argument("--nodes", help="comma-separated subset of the file's nodes to run")
-    p.add_argument("--record", help="record everything published to this MCAP file")
-    p.add_argument("--force", action="store_true", help="overwrite --record if it exists")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_graph_options(p, "record everything published to this MCAP file")
     p.set_defaults(func=run)
 
 
@@ -29,11 +27,6 @@ def run(args: argparse.Namespace) -> int:
     """Run the graph and print what it did."""
     if args.duration <= 0:
         raise ValueError(f"--duration: must be > 0 seconds, got {args.duration}")
-    only = args.nodes.split(",") if args.nodes else None
-    result = run_graph(args.params, args.recording, record=args.record, only=only, duration_ns=int(args.duration * 1e9),
-                       progress=not args.quiet, overwrite=args.force)
-    print(f"nodes: {', '.join(c.name for c in result.components)}")
-    print(format_stats(result.stats))
-    if result.record:
-        print(f"recorded to {result.record}")
-    return 0
+    result = run_graph(args.params, args.recording, record=args.record, only=selected_nodes(args),
+                       duration_ns=int(args.duration * 1e9), progress=not args.quiet, overwrite=args.force)
+    return print_graph_run(result)

@@ -1,0 +1,31 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""What ``run`` and ``replay`` share: the graph options and the report of a finished graph run."""
+
+from __future__ import annotations
+
+import argparse
+
+from nodes.graph_runner import GraphRun, format_stats
+
+
+def add_graph_options(p: argparse.ArgumentParser, record_help: str) -> None:
+    """--nodes, --record, --force and --quiet, as both graph commands take them."""
+    p.add_argument("--nodes", help="comma-separated subset of the file's nodes to run")
+    p.add_argument("--record", help=record_help)
+    p.add_argument("--force", action="store_true", help="overwrite --record if it exists")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def selected_nodes(args: argparse.Namespace) -> list[str] | None:
+    """The --nodes subset, or None for every node of the file."""
+    return args.nodes.split(",") if args.nodes else None
+
+
+def print_graph_run(result: GraphRun) -> int:
+    """Print which nodes ran, the message counts and the recording; returns exit status 0."""
+    print(f"nodes: {', '.join(c.name for c in result.components) or '(none)'}")
+    print(format_stats(result.stats))
+    if result.record:
+        print(f"recorded to {result.record}")
+    return 0
