@@ -61,6 +61,19 @@ def test_sampled_voxels_and_epochs(toy_dir):
     assert not ds[0]["points"].equal(a["points"])
 
 
+def test_contact_stratum_draws_touched_voxels(toy_dir):
+    plain = TactileFieldDataset(toy_dir, "train", voxel_samples=400, object_fraction=0.5, seed=1)
+    strat = TactileFieldDataset(toy_dir, "train", voxel_samples=400, object_fraction=0.25, contact_fraction=0.5,
+                                contact_eps=0.02, seed=1)
+    a, b = plain[3], strat[3]
+    assert (b["target"] > 0.02).float().mean() >= 0.5 > float((a["target"] > 0.02).float().mean())
+    # importance weights keep the sums honest: the weighted contact share estimates the true one in both
+    truth = float((plain.object_arrays(0)["field"] > 0.02).mean())
+    for item in (a, b):
+        share = float((item["weights"] * (item["target"] > 0.02)).sum() / item["weights"].sum())
+        assert share == pytest.approx(truth, rel=0.5)
+
+
 def test_validation_errors(tmp_path):
     good = toy_object_samples(1, views=2, image_size=8, grid=(4, 4, 4))[0]
     with pytest.raises(ValidationError, match="images"):

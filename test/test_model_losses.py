@@ -53,7 +53,8 @@ def test_soft_iou_is_differentiable():
     assert pred.grad is not None and pred.grad[0, :50].mean() < 0 < pred.grad[0, 50:].mean()
 
 
-def test_importance_weighted_voxel_subset_estimates_full_grid_losses():
+@pytest.mark.parametrize("contact_fraction", [0.0, 0.3])
+def test_importance_weighted_voxel_subset_estimates_full_grid_losses(contact_fraction):
     rng = np.random.default_rng(0)
     shape = (30, 30, 30)
     gt = np.zeros(shape, np.float32)
@@ -63,9 +64,13 @@ def test_importance_weighted_voxel_subset_estimates_full_grid_losses():
     full = volumetric_loss(torch.from_numpy(pred.reshape(1, -1)), torch.from_numpy(gt.reshape(1, -1)),
                            LossWeights(eps=0.005))
     obj = np.flatnonzero(gt.reshape(-1) > 0)
+    contact = np.flatnonzero(gt.reshape(-1) > 0.005)
     estimates = {"wmse": [], "soft_iou": []}
     for _ in range(40):
-        idx, w = sample_voxels(obj, gt.size, 4000, rng, object_fraction=0.5)
+        idx, w = sample_voxels(obj, gt.size, 4000, rng, object_fraction=0.5 - contact_fraction / 2,
+                               contact_index=contact, contact_fraction=contact_fraction)
+        if contact_fraction:  # the contact stratum is drawn as asked (plus what the others hit)
+            assert np.isin(idx, contact).mean() >= contact_fraction
         p_sub = torch.from_numpy(pred.reshape(-1)[idx][None])
         g_sub = torch.from_numpy(gt.reshape(-1)[idx][None])
         est = volumetric_loss(p_sub, g_sub, LossWeights(eps=0.005), torch.from_numpy(w[None]))
@@ -91,3 +96,17 @@ def test_photometric_and_total_loss():
     assert load_lpips(None) is None
     with pytest.raises((ImportError, FileNotFoundError, ValueError)):
         load_lpips("/nonexistent/lpips_vgg.safetensors")
+
+
+def test_voxel_sampling_refuses_bad_fractions_and_tolerates_empty_strata():
+    rng = np.random.default_rng(1)
+    obj = np.arange(10, 20)
+    with pytest.raises(ValueError, match="> 1"):
+        sample_voxels(obj, 100, 50, rng, object_fraction=0.8, contact_index=obj[:3], contact_fraction=0.5)
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        sample_voxels(obj, 100, 50, rng, object_fraction=-0.1)
+    # no contact voxels: their share goes to the uniform stratum, weights still estimate the grid size
+    idx, w = sample_voxels(obj, 100, 20000, rng, object_fraction=0.5, contact_index=np.zeros(0, np.int64),
+                           contact_fraction=0.3)
+    assert idx.shape == (20000,) and np.isin(idx, obj).mean() == pytest.approx(0.5 + 0.5 * 0.1, abs=0.02)
+    assert float(w.sum()) / len(w) == pytest.approx(1.0, rel=0.05)

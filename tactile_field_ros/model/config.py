@@ -38,6 +38,8 @@ class ModelConfig:
     transformer_heads: int = 4
     triplane_low_res: int = 16
     triplane_dim: int = 32
+    # camera-projection prior on the cross-attention (projection_bias.py), in patch units; 0 = off (OpenLRM)
+    cross_attn_projection_sigma: float = 0.0
     # OSG-style triplane decoder: 4 linear layers, output (sigma, rgb)
     decoder_hidden: int = 64
     decoder_layers: int = 4
@@ -74,6 +76,10 @@ class ModelConfig:
             raise ValidationError(f"model config samples_per_ray: need at least 2, got {self.samples_per_ray}")
         if self.encoder_registers < 0 or self.encoder_pos_grid < 0:
             raise ValidationError("model config encoder_registers/encoder_pos_grid: must be >= 0")
+        sigma = self.cross_attn_projection_sigma
+        if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or not sigma >= 0 or sigma == float("inf"):
+            raise ValidationError(f"model config cross_attn_projection_sigma: must be a finite number >= 0, got "
+                                  f"{sigma!r}")
         if not self.gamma > 0:
             raise ValidationError(f"model config gamma: must be > 0, got {self.gamma}")
 

@@ -184,7 +184,7 @@ class TactileFieldDataset(Dataset):
 
     def __init__(self, root: str | os.PathLike[str], split: str | None = "train", *, side_views: int = 2,
                  voxel_samples: int | None = 4096, object_fraction: float = 0.5, seed: int = 0,
-                 views: list[int] | None = None) -> None:
+                 views: list[int] | None = None, contact_fraction: float = 0.0, contact_eps: float = 0.02) -> None:
         self.root = Path(root)
         self.manifest = read_manifest(self.root)
         if split is not None and split not in SPLITS:
@@ -200,6 +200,8 @@ class TactileFieldDataset(Dataset):
         self.side_views = side_views
         self.voxel_samples = voxel_samples
         self.object_fraction = object_fraction
+        self.contact_fraction = contact_fraction
+        self.contact_eps = contact_eps
         self.seed = seed
         self.epoch = 0
         self.grid_shape = tuple(int(x) for x in self.manifest["grid_shape"])
@@ -214,11 +216,13 @@ class TactileFieldDataset(Dataset):
         return len(self.objects) * len(self.views)
 
     def object_arrays(self, obj_index: int) -> dict[str, np.ndarray]:
-        """Cached arrays of one object (+ the flat indices of its S > 0 voxels)."""
+        """Cached arrays of one object (+ the flat indices of its S > 0 and S > contact_eps voxels)."""
         entry = self.objects[obj_index]
         if entry["id"] not in self._cache:
             arrays = load_object(self.root, entry)
-            arrays["object_index"] = np.flatnonzero(arrays["field"].reshape(-1) > 0)
+            flat = arrays["field"].reshape(-1)
+            arrays["object_index"] = np.flatnonzero(flat > 0)
+            arrays["contact_index"] = np.flatnonzero(flat > self.contact_eps)
             self._cache[entry["id"]] = arrays
         return self._cache[entry["id"]]
 
@@ -240,7 +244,8 @@ class TactileFieldDataset(Dataset):
             idx = np.arange(total)
             weights = np.ones(total, np.float32)
         else:
-            idx, weights = sample_voxels(a["object_index"], total, self.voxel_samples, rng, self.object_fraction)
+            idx, weights = sample_voxels(a["object_index"], total, self.voxel_samples, rng, self.object_fraction,
+                                         a["contact_index"], self.contact_fraction)
         pts = index_to_points(idx, self.grid_shape).astype(np.float64)
         pts_net = pts @ t[:3, :3].T + t[:3, 3]
         images = a["images"][chosen].astype(np.float32) / 255.0

@@ -17,6 +17,7 @@ from torch import nn
 
 from tactile_field_ros.model.camera import CameraEmbedder, pixel_rays
 from tactile_field_ros.model.config import ModelConfig, get_config
+from tactile_field_ros.model.projection_bias import cross_attention_bias
 from tactile_field_ros.model.renderer import render_rays
 from tactile_field_ros.model.transformer import TriplaneTransformer
 from tactile_field_ros.model.triplane import Synthesizer, decode_points, raw_sigma_on_grid
@@ -51,7 +52,15 @@ class TactileLRM(nn.Module):
         """Transformer over the learned tokens, conditioned on the image and the 16-d camera."""
         cond = self.camera_embedder(camera)
         x = self.pos_embed.expand(image_tokens.shape[0], -1, -1)
-        return self.transformer(x, image_tokens, cond)
+        bias = None
+        sigma = self.config.cross_attn_projection_sigma
+        if sigma > 0:  # the camera-projection prior (projection_bias.py); off for OpenLRM presets
+            grid = round((image_tokens.shape[1] - 1) ** 0.5)
+            if grid * grid != image_tokens.shape[1] - 1:
+                raise ValueError(f"cross_attn_projection_sigma: {image_tokens.shape[1] - 1} patch tokens are not "
+                                 "a square grid (register tokens must be dropped by the encoder)")
+            bias = cross_attention_bias(camera.float(), self.config.triplane_low_res, grid, sigma)
+        return self.transformer(x, image_tokens, cond, bias)
 
     def upsample(self, tokens: torch.Tensor) -> torch.Tensor:
         """(N, 3*h*w, D) plane-major tokens -> planes (N, 3, C, 2h, 2w)."""

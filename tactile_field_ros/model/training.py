@@ -67,6 +67,7 @@ class TrainConfig:
     bg_color: tuple[float, float, float] = (1.0, 1.0, 1.0)
     voxel_samples: int | None = 4096
     object_fraction: float = 0.5
+    contact_fraction: float = 0.0  # share of the voxel samples drawn from the contact voxels (S > loss eps)
     device: str = "cpu"  # cpu | cuda | cuda:N | auto
     amp: bool = False  # autocast (bfloat16) on the chosen device
     num_threads: int = 0  # 0: the machine's cores divided among local replicas
@@ -317,7 +318,8 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
 
     data = TactileFieldDataset(cfg.dataset, "train", side_views=cfg.side_views,
                                voxel_samples=cfg.voxel_samples if cfg.mode == "tactile" else 1,
-                               object_fraction=cfg.object_fraction, seed=cfg.seed)
+                               object_fraction=cfg.object_fraction, seed=cfg.seed,
+                               contact_fraction=cfg.contact_fraction, contact_eps=weights.eps)
     sampler = DistributedSampler(data, num_replicas=world, rank=rank, shuffle=True, seed=cfg.seed,
                                  drop_last=True) if distributed else None
     loader = DataLoader(data, batch_size=cfg.batch_size, shuffle=False if sampler else True,

@@ -41,9 +41,11 @@ class ConditionModulationBlock(nn.Module):
         self.mlp = nn.Sequential(nn.Linear(dim, 4 * dim), nn.GELU(), nn.Dropout(0.0), nn.Linear(4 * dim, dim),
                                  nn.Dropout(0.0))
 
-    def forward(self, x: torch.Tensor, image_tokens: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:  # noqa: D102
+    def forward(self, x: torch.Tensor, image_tokens: torch.Tensor, cond: torch.Tensor,
+                cross_bias: torch.Tensor | None = None) -> torch.Tensor:
+        """``cross_bias`` (N * heads, L, S): optional additive cross-attention logits (``projection_bias.py``)."""
         h = self.norm1(x, cond)
-        x = x + self.cross_attn(h, image_tokens, image_tokens, need_weights=False)[0]
+        x = x + self.cross_attn(h, image_tokens, image_tokens, attn_mask=cross_bias, need_weights=False)[0]
         h = self.norm2(x, cond)
         x = x + self.self_attn(h, h, h, need_weights=False)[0]
         return x + self.mlp(self.norm3(x, cond))
@@ -57,7 +59,12 @@ class TriplaneTransformer(nn.Module):
         self.layers = nn.ModuleList(ConditionModulationBlock(dim, heads, image_dim, cond_dim) for _ in range(layers))
         self.norm = nn.LayerNorm(dim, eps=1e-6)
 
-    def forward(self, x: torch.Tensor, image_tokens: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:  # noqa: D102
+    def forward(self, x: torch.Tensor, image_tokens: torch.Tensor, cond: torch.Tensor,
+                cross_bias: torch.Tensor | None = None) -> torch.Tensor:
+        """``cross_bias`` (N, L, S) is shared by every block's heads (expanded to (N * heads, L, S))."""
+        if cross_bias is not None:
+            heads = self.layers[0].cross_attn.num_heads
+            cross_bias = cross_bias.to(x.dtype).repeat_interleave(heads, dim=0)
         for layer in self.layers:
-            x = layer(x, image_tokens, cond)
+            x = layer(x, image_tokens, cond, cross_bias)
         return self.norm(x)
