@@ -13,6 +13,7 @@ Usage: python bench/train_tiny.py [--runs runs] [--dataset data/dataset] [--mark
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 from pathlib import Path
 
@@ -28,14 +29,27 @@ def training_summary(run: Path) -> dict:
     keys = [k for k in tail[-1] if k not in ("step", "epoch", "lr", "time_s")]
     return {"steps": rows[-1]["step"], "epochs_seen": rows[-1]["epoch"] + 1, "minutes": rows[-1]["time_s"] / 60,
             "final_lr": rows[-1]["lr"], "last100": {k: sum(r[k] for r in tail) / len(tail) for k in keys},
-            "first100": {k: sum(r[k] for r in rows[:100]) / min(100, len(rows)) for k in keys}, "config": cfg}
+            "first100": {k: sum(r[k] for r in rows[:100]) / min(100, len(rows)) for k in keys}, "config": cfg,
+            "run": run}
+
+
+def same_weights(init: str, base_run: Path) -> bool:
+    """True when ``init`` (a checkpoint stem, as logged) holds the baseline run's final weights byte for byte.
+
+    A run trained elsewhere and moved into RUNS logs its old path; the bytes still tell what it started from.
+    """
+    src = Path(init + ".safetensors") if init and not init.endswith(".safetensors") else Path(init)
+    dst = base_run / f"{base_run.name}.safetensors"
+    if not (init and src.is_file() and dst.is_file()):
+        return False
+    return hashlib.sha256(src.read_bytes()).digest() == hashlib.sha256(dst.read_bytes()).digest()
 
 
 def chain_note(train: dict[str, dict]) -> str:
     """One line on ours' whole budget when it fine-tunes the photometric-only run (its minutes add up)."""
     ours, base = train["tiny_tactile"], train["tiny_photometric_only"]
     init = str(ours["config"].get("init") or "")
-    if not init.rstrip("/").endswith("tiny_photometric_only"):
+    if not init.rstrip("/").endswith("tiny_photometric_only") and not same_weights(init, base["run"]):
         return f"ours starts from {init or 'scratch'}; minutes are each run's own."
     return (f"Ours' {ours['minutes']:.1f} min are its fine-tune of the finished photometric-only run: "
             f"{base['minutes'] + ours['minutes']:.1f} min of wall time for ours in all "

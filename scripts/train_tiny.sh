@@ -5,7 +5,7 @@
 # The run that made the shipped tiny checkpoints, end to end, on 2 CPU cores:
 #   synth (40 objects, 2 processes) -> calibrate-gelsight -> build-dataset (32 train / 8 held out, 120 rendered
 #   views of 64x64, 100^3 ground truth) -> train photometric-only (24 min, one core), then
-#   ours = that checkpoint fine-tuned with the full loss (6 min, two cores) -> evaluate (8 held-out objects x
+#   ours = that checkpoint fine-tuned with the full loss (6 min, one core) -> evaluate (8 held-out objects x
 #   EVAL_VIEWS views) -> copy checkpoints + report to tactile_field_ros/model/weights/.
 # Idempotent: every stage is skipped when its output exists (delete it to redo that stage).
 # Environment: DATA (default <repo>/data), RUNS (default <repo>/runs), EVAL_VIEWS (default 60: 120 takes ~25 min on 2 cores),
@@ -66,7 +66,7 @@ if [ "$DATASET" != "$ROOT/data/dataset" ] && [ ! -e "$ROOT/data/dataset" ]; then
 fi
 
 # 4. photometric-only from scratch (24 min, one core: the baseline), then ours = that checkpoint fine-tuned with
-#    the full loss and the paper's freezing (6 min, both cores), as the paper fine-tunes a pretrained LRM:
+#    the full loss (6 min, one core), as the paper fine-tunes a pretrained LRM:
 #    30 min of wall time for ours in all
 BASE="$RUNS/tiny_photometric_only"
 if [ ! -f "$BASE/tiny_photometric_only.safetensors" ]; then

@@ -1,6 +1,10 @@
 # Tiny model, photometric loss only: the baseline (the paper's "LRM" row). Paths are relative to this file.
 # Made by scripts/train_tiny.sh; ours (tiny_tactile.yaml) fine-tunes this run with the full loss.
-model: tiny
+# The camera-projection prior on the transformer's cross-attention (model/projection_bias.py, sigma = 1 patch):
+# without it both tiny runs predicted nearly the same centred blob for every input; with it this run ends at
+# photometric loss 0.016 instead of 0.027 and its occupancy scores IoU 0.033 / Chamfer 0.637 / F1 0.063 instead
+# of 0.024 / 0.733 / 0.038 (8 held-out objects x 6 views). Ours inherits it (it fine-tunes this checkpoint).
+model: {preset: tiny, cross_attn_projection_sigma: 1.0}
 dataset: ../../../data/dataset
 out_dir: ../../../runs/tiny_photometric_only
 mode: photometric_only
