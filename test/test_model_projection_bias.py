@@ -89,6 +89,8 @@ def test_knob_is_off_by_default_keeps_the_parameter_layout_and_trains():
     cam = _camera(canonical_c2w(4.3)).repeat(2, 1)
     planes = prior.forward_planes(img, cam)
     assert not torch.allclose(planes, plain.forward_planes(img, cam))  # the prior changes what tokens read
+    with torch.autocast("cpu", dtype=torch.bfloat16):  # mixed precision: the float bias meets bf16 attention
+        assert bool(torch.isfinite(prior.forward_planes(img, cam).float()).all())
     planes.square().mean().backward()
     assert prior.pos_embed.grad is not None and float(prior.pos_embed.grad.abs().sum()) > 0
     for bad in (-1.0, float("inf"), True):
