@@ -28,10 +28,12 @@ from scipy.ndimage import distance_transform_edt
 from tactile_field_ros.evaluation.metrics import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.report import EVAL_TAUS
 from tactile_field_ros.model.dataset import read_manifest
+from tactile_field_ros.model.losses import LossWeights
 from tactile_field_ros.model.voxel_sampling import grid_points
 from tactile_field_ros.synth.objects import make_object
 
 KEYS = ("iou", "chamfer", "f1")
+CONTACT_EPS = LossWeights().eps  # a touched voxel, as the wMSE counts it
 
 
 def nearest_part(gt: np.ndarray, meta: dict) -> np.ndarray:
@@ -57,11 +59,12 @@ def main() -> None:
         base = np.load(d / "photometric_only.npz")["values"] > 0.5
         ours = np.load(d / "ours.npz")["values"]
         part = nearest_part(gt, entries[d.name]["metadata"])
-        touched = gt > 0.02
+        touched = gt > CONTACT_EPS
         levels = np.full(part.max() + 1, 0.006, np.float32)  # untouched parts: just above tau = 0.005
         for p in range(levels.size):
-            if np.any(touched & (part == p)):
-                levels[p] = np.percentile(gt[touched & (part == p)], args.quantile)
+            values = gt[touched & (part == p)]
+            if values.size:
+                levels[p] = np.percentile(values, args.quantile)
         obj_level = np.percentile(gt[touched], args.quantile) if touched.any() else 0.006
         fields = {
             "ours (network)": ours,

@@ -24,6 +24,6 @@ render_res_min: 16
 render_res_max: 64
 bg_color: [1.0, 1.0, 1.0]   # the dataset's rendered views have a white (segmented) background
 device: cpu
-num_threads: 1          # as the shipped run (it trained beside an earlier ours run); ours then gets both cores
+num_threads: 1          # as the shipped run (it trained beside a short probe run on the other core)
 seed: 0
 name: tiny_photometric_only
