@@ -212,12 +212,25 @@ def build_dataset(recordings: list[str | os.PathLike[str]], out_dir: str | os.Pa
     samples = [r for r in results if not isinstance(r, str)]
     if not samples:
         raise ValidationError("recordings: none could be fused: " + "; ".join(skipped))
+    return assemble_dataset(samples, out_dir, params, skipped=skipped)
+
+
+def assemble_dataset(samples: list[ObjectSample], out_dir: str | os.PathLike[str], params: BuildParams,
+                     *, skipped: list[str] | None = None, extra: dict[str, Any] | None = None) -> Path:
+    """Split fused samples by object, give them a common view count, write shards + manifest.
+
+    The second half of :func:`build_dataset`, public so a builder that fuses one recording at a time (and
+    deletes it, when recordings outgrow the disk: bench/dense_press_dataset.py) writes the same dataset.
+    """
+    if not samples:
+        raise ValidationError("samples: none given")
+    skipped = list(skipped or [])
     splits = split_by_object({s.object_id: s.kind for s in samples}, params.test_objects, params.seed)
     samples = [dataclasses.replace(s, split=splits[s.object_id]) for s in samples]
     samples = _common_views(samples)
-    extra = {"builder": "nodes.dataset_builder", "views_source": samples[0].metadata["views_source"],
-             "params": {k: getattr(params, k) for k in ("views", "image_size", "grid_size", "test_objects", "seed",
-                                                        "background")},
-             "split_counts": {s: sum(1 for v in splits.values() if v == s) for s in ("train", "test")},
-             "skipped": skipped}
-    return write_dataset(out_dir, samples, field_dtype=params.field_dtype, extra=extra, progress=False)
+    info = {"builder": "nodes.dataset_builder", "views_source": samples[0].metadata["views_source"],
+            "params": {k: getattr(params, k) for k in ("views", "image_size", "grid_size", "test_objects", "seed",
+                                                       "background")},
+            "split_counts": {s: sum(1 for v in splits.values() if v == s) for s in ("train", "test")},
+            "skipped": skipped, **(extra or {})}
+    return write_dataset(out_dir, samples, field_dtype=params.field_dtype, extra=info, progress=False)

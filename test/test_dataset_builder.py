@@ -18,7 +18,14 @@ import pytest
 
 from nodes.capture import record_stream
 from nodes.cli import main as cli
-from nodes.dataset_builder import BuildParams, build_dataset, resize_views, split_by_object
+from nodes.dataset_builder import (
+    BuildParams,
+    assemble_dataset,
+    build_dataset,
+    recording_sample,
+    resize_views,
+    split_by_object,
+)
 from tactile_field_ros.model.dataset import TactileFieldDataset, load_object, read_manifest
 from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
 from tactile_field_ros.synth.objects import make_object
@@ -108,6 +115,23 @@ def test_recording_images_dataset_via_cli(captures, tmp_path) -> None:
         a = load_object(tmp_path / "ds", entry)
         # the sweep images have a table and backdrop; the object still covers the projected voxels
         assert _object_pixels_hit(a, 0, white=False) > 0.6
+
+
+def test_assembling_one_recording_at_a_time_writes_the_same_dataset(captures, tmp_path) -> None:
+    # the path bench/dense_press_dataset.py takes when recordings outgrow the disk: fuse each, then assemble
+    _, recs, cal = captures
+    params = BuildParams(calibration=str(cal), views=3, image_size=32, grid_size=GRID, test_objects=1)
+    build_dataset(recs, tmp_path / "whole", params, progress=False)
+    samples = [recording_sample(r, "train", params) for r in recs]
+    assemble_dataset(samples, tmp_path / "parts", params, extra={"gelsight_frames": 300})
+    whole, parts = read_manifest(tmp_path / "whole"), read_manifest(tmp_path / "parts")
+    assert parts["objects"] == whole["objects"] and parts["extra"]["gelsight_frames"] == 300
+    assert parts["extra"]["split_counts"] == whole["extra"]["split_counts"] == {"train": 2, "test": 1}
+    for entry in whole["objects"]:
+        a, b = load_object(tmp_path / "whole", entry), load_object(tmp_path / "parts", entry)
+        assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+    with pytest.raises(ValidationError, match="samples: none"):
+        assemble_dataset([], tmp_path / "none", params)
 
 
 def test_split_is_by_object_and_stratified() -> None:

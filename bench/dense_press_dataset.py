@@ -1,0 +1,124 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""The shipped dataset's objects with a denser press campaign, built one object at a time to fit the disk.
+
+``scripts/train_tiny.sh`` records 2000 GelSight frames per object (19 GB for 40 objects); the paper's campaigns
+are 7000-10000 frames, and 7000 frames make 1.65 GB a recording (66 GB for 40). This script records the same
+objects (same designs, seeds, camera views and rendered input views: only the press campaign differs) with
+``--frames`` frames each, fuses each recording into its sample at once and deletes the recording, so at most
+``--workers`` recordings exist at a time. Fused samples are kept under OUT/samples (a rerun resumes), and
+``assemble_dataset`` writes OUT/dataset as ``build-dataset`` would. ``--like MANIFEST`` keeps exactly the
+objects of an existing dataset (the split is a function of the object set, so the held-out objects then match
+and a baseline trained on that dataset's training images stays a fair reference).
+
+Usage: python bench/dense_press_dataset.py --out DIR --calibration CAL [--frames 7000] [--workers 2]
+       [--like data/dataset/manifest.json] [--objects N --test-objects K]
+Then:  tactile-field train CONFIG (dataset: DIR/dataset) and tactile-field evaluate CKPT DIR/dataset ...
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import time
+from pathlib import Path
+
+import numpy as np
+
+from nodes.capture import record_stream
+from nodes.dataset_builder import BuildParams, assemble_dataset, recording_sample
+from tactile_field_ros.model.dataset import ObjectSample, read_manifest
+from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
+from tactile_field_ros.synth.objects import SynthObject, make_objects
+from tactile_field_ros.types import ValidationError
+
+
+def shipped_objects(count: int = 40) -> list[tuple[int, SynthObject]]:
+    """(capture seed, object) in scripts/train_tiny.sh's order: two halves of ``--kind all`` + light-mug-41."""
+    half = count // 2
+    items = [(i, o) for i, o in enumerate(make_objects(half, "all", 0))]
+    items += [(half + i, o) for i, o in enumerate(make_objects(count - half, "all", half))]
+    return items + [(41, make_objects(1, "light", 41)[0])]
+
+
+def _sample_path(out: Path, name: str) -> Path:
+    return out / "samples" / f"{name}.npz"
+
+
+def save_sample(path: Path, sample: ObjectSample) -> None:
+    """Arrays + a JSON string (np.load reads it back without pickles)."""
+    meta = json.dumps({"object_id": sample.object_id, "kind": sample.kind, "metadata": sample.metadata})
+    np.savez(path, images=sample.images, c2w=sample.c2w, intrinsics=sample.intrinsics, field=sample.field,
+             meta=np.asarray(meta))
+
+
+def load_sample(path: Path) -> ObjectSample:
+    """The inverse of :func:`save_sample`."""
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(str(z["meta"]))
+        return ObjectSample(object_id=meta["object_id"], kind=meta["kind"], split="train", images=z["images"],
+                            c2w=z["c2w"], intrinsics=z["intrinsics"], field=z["field"], metadata=meta["metadata"])
+
+
+def _one_object(job: tuple[Path, int, int, SynthObject, BuildParams]) -> str:
+    """Record, fuse, delete; returns a log line. A capture without fusable contact leaves a .skip file."""
+    out, frames, seed, obj, params = job
+    dst = _sample_path(out, obj.name)
+    skip = dst.with_suffix(".skip")
+    if dst.exists() or skip.exists():
+        return f"{obj.name}: done before"
+    t0 = time.monotonic()
+    plan = plan_capture(obj, CaptureConfig(seed=seed, views=40, gelsight_frames=frames, image_width=128,
+                                           image_height=96))
+    rec = out / "recordings" / f"{obj.name}.mcap"
+    record_stream(capture_events(plan), rec, plan.metadata(), overwrite=True)
+    t1 = time.monotonic()
+    try:
+        save_sample(dst, recording_sample(rec, "train", params))
+        status = "fused"
+    except ValidationError as exc:
+        skip.write_text(str(exc))
+        status = f"skipped ({exc})"
+    rec.unlink()
+    return f"{obj.name}: recorded {t1 - t0:.0f} s, {status} {time.monotonic() - t1:.0f} s"
+
+
+def main() -> None:
+    """Build OUT/dataset; prints a line per object."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--calibration", type=Path, required=True, help="GelSight calibration (calibrate-gelsight)")
+    ap.add_argument("--frames", type=int, default=7000, help="GelSight frames per object (default 7000)")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--like", type=Path, help="keep exactly this dataset manifest's objects")
+    ap.add_argument("--objects", type=int, help="only the first N objects (a smoke run)")
+    ap.add_argument("--test-objects", type=int, default=8, help="held-out objects (default 8, the paper's)")
+    args = ap.parse_args()
+    if args.frames < 1 or args.workers < 1 or (args.objects is not None and args.objects < 1):
+        raise SystemExit("--frames, --workers and --objects must be positive")
+    objects = shipped_objects()[:args.objects]
+    params = BuildParams(calibration=str(args.calibration), views=120, test_objects=args.test_objects)
+    (args.out / "samples").mkdir(parents=True, exist_ok=True)
+    (args.out / "recordings").mkdir(exist_ok=True)
+    jobs = [(args.out, args.frames, seed, obj, params) for seed, obj in objects]
+    with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
+        for line in pool.imap_unordered(_one_object, jobs):
+            print(line, flush=True)
+    keep = None if args.like is None else {o["id"] for o in read_manifest(args.like.parent)["objects"]}
+    samples, skipped = [], []
+    for _, obj in sorted(objects, key=lambda item: f"{item[1].name}.mcap"):  # build-dataset's glob order
+        path = _sample_path(args.out, obj.name)
+        if keep is not None and obj.name not in keep:
+            skipped.append(f"{obj.name}: not in {args.like}")
+        elif path.exists():
+            samples.append(load_sample(path))
+        else:
+            skipped.append(f"{obj.name}: {path.with_suffix('.skip').read_text()}")
+    extra = {"gelsight_frames": args.frames, "builder_script": "bench/dense_press_dataset.py"}
+    manifest = assemble_dataset(samples, args.out / "dataset", params, skipped=skipped, extra=extra)
+    print(f"wrote {manifest}: {len(samples)} objects; left out: {skipped}")
+
+
+if __name__ == "__main__":
+    main()
