@@ -80,6 +80,8 @@ def test_file_matches_reference_reader(external_dir, name):
         assert topics[topic].serialization_format == t["message_encoding"]
         assert topics[topic].schema_encoding == t["schema_encoding"]
         records = list(rec.message_records(topics=[topic]))
+        # sizes come from the index walk; the payloads read back through the chunks must add up to them
+        assert topics[topic].size_bytes == sum(len(r[2].data) for r in records)
         channel, _, first = records[0]
         assert (first.log_time, first.publish_time, first.sequence) == (
             t["first_log_time"], t["first_publish_time"], t["first_sequence"])
@@ -185,6 +187,15 @@ def test_info_matches_ros2_bag_info_upstream(external_dir):
     text = format_info(cdr)
     assert "Duration:          0.151137181s" in text and "Messages:          7" in text
     assert "Topic: /array_topic | Type: test_msgs/msg/Arrays | Count: 4 | Serialization Format: cdr" in text
+    assert "Size Contribution" not in text
+    verbose = format_info(cdr, verbose=True).splitlines()
+    sizes = {t.name: t.size_bytes for t in cdr.topics}
+    rec = open_recording(external_dir / "rosbag2/rosbag2_tests/resources/mcap/cdr_test")
+    assert sizes == {t: sum(len(m.data) for m in rec.messages(topics=[t])) for t in sizes} and min(sizes.values()) > 0
+    shares = [float(line.split("(")[-1].split(" %")[0]) for line in verbose if "Size Contribution" in line]
+    assert len(shares) == 2 and abs(sum(shares) - 100.0) < 0.11
+    assert any(f"Topic: /test_topic | Type: test_msgs/msg/BasicTypes | Count: 3 | Serialization Format: cdr | "
+               f"Size Contribution: {sizes['/test_topic']} B (" in line for line in verbose)
 
     svc = open_recording(external_dir / "rosbag2/rosbag2_tests/resources/mcap/bag_with_topics_and_service_events")
     info = svc.info()

@@ -65,8 +65,13 @@ def _size(n: int) -> str:
     return f"{n} B"
 
 
-def format_info(info: BagInfo) -> str:
-    """Text laid out like ``ros2 bag info``."""
+def format_info(info: BagInfo, verbose: bool = False) -> str:
+    """Text laid out like ``ros2 bag info``; ``verbose`` adds each topic's size contribution.
+
+    The contribution is the topic's serialized message data and its share of all topics' data (what to
+    drop or compress when a recording is too big); record framing, indexes and compression are not counted,
+    so the shares sum to 100 % while the bytes sum to less than the bag size.
+    """
     lines = [
         f"Files:             {', '.join(info.files)}",
         f"Bag size:          {_size(info.size_bytes)}",
@@ -77,8 +82,10 @@ def format_info(info: BagInfo) -> str:
         f"Messages:          {info.message_count}",
     ]
     pad = " " * 19
-    lines.append(f"Topic information: {_topic_line(info.topics[0]) if info.topics else ''}".rstrip())
-    lines += [pad + _topic_line(t) for t in info.topics[1:]]
+    total = sum(t.size_bytes for t in info.topics) if verbose else None
+    topic_lines = [_topic_line(t, total) for t in info.topics]
+    lines.append(f"Topic information: {topic_lines[0] if topic_lines else ''}".rstrip())
+    lines += [pad + line for line in topic_lines[1:]]
     lines.append(f"Service:           {len(info.services)}")
     if info.services:
         lines.append("Service information: " + _service_line(info.services[0]))
@@ -88,8 +95,12 @@ def format_info(info: BagInfo) -> str:
     return "\n".join(lines)
 
 
-def _topic_line(t: TopicSummary) -> str:
-    return f"Topic: {t.name} | Type: {t.type} | Count: {t.count} | Serialization Format: {t.serialization_format}"
+def _topic_line(t: TopicSummary, total_bytes: int | None = None) -> str:
+    line = f"Topic: {t.name} | Type: {t.type} | Count: {t.count} | Serialization Format: {t.serialization_format}"
+    if total_bytes is None:
+        return line
+    share = 100.0 * t.size_bytes / total_bytes if total_bytes else 0.0
+    return f"{line} | Size Contribution: {_size(t.size_bytes)} ({share:.1f} %)"
 
 
 def _service_line(t: TopicSummary) -> str:

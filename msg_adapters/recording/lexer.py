@@ -162,8 +162,8 @@ def lex_chunk(data: bytes) -> Iterator[tuple[int, int, McapRecord | None]]:
         pos = stop
 
 
-def index_chunk(data: bytes) -> Iterator[tuple[int, int, McapRecord | tuple[int, int, int, int]]]:
-    """Like :func:`lex_chunk`, but messages come as (channel_id, sequence, log_time, publish_time).
+def index_chunk(data: bytes) -> Iterator[tuple[int, int, McapRecord | tuple[int, int, int, int, int]]]:
+    """Like :func:`lex_chunk`, but messages come as (channel_id, sequence, log_time, publish_time, payload size).
 
     Why: indexing must not copy megabytes of image payload it will read again later.
     """
@@ -174,7 +174,7 @@ def index_chunk(data: bytes) -> Iterator[tuple[int, int, McapRecord | tuple[int,
         if stop > end:
             raise RecordingError(f"chunk: record at {pos} runs past the chunk end")
         if opcode == Opcode.MESSAGE:
-            yield opcode, pos, _MESSAGE_HEAD.unpack_from(data, start)
+            yield opcode, pos, (*_MESSAGE_HEAD.unpack_from(data, start), length - _MESSAGE_HEAD.size)
         else:
             yield opcode, pos, parse_body(opcode, bytes(data[start:stop]))
         pos = stop

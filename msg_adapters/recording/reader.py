@@ -60,6 +60,7 @@ class TopicSummary:
     schema_encoding: str
     offered_qos_profiles: str = ""
     type_hash: str = ""
+    size_bytes: int = 0  # serialized message data on this topic (record framing and compression not counted)
 
 
 @dataclass
@@ -74,6 +75,7 @@ class FileIndex:
     chunk_offsets: list[int] = field(default_factory=list)
     # (log_time, chunk number or -1, offset (in chunk or file), channel id), in storage order
     entries: list[tuple[int, int, int, int]] = field(default_factory=list)
+    payload_bytes: dict[int, int] = field(default_factory=dict)  # channel id -> sum of its messages' data sizes
     attachment_count: int = 0
     lex: LexResult = field(default_factory=LexResult)
     damaged_chunks: list[str] = field(default_factory=list)
@@ -100,9 +102,11 @@ def index_file(path: Path) -> FileIndex:
 def _take(idx: FileIndex, opcode: int, record: Any, chunk_no: int, offset: int) -> None:
     if opcode == Opcode.MESSAGE:
         if isinstance(record, Message):
-            idx.entries.append((record.log_time, chunk_no, offset, record.channel_id))
+            channel, log_time, size = record.channel_id, record.log_time, len(record.data)
         else:  # header tuple from index_chunk
-            idx.entries.append((record[2], chunk_no, offset, record[0]))
+            channel, log_time, size = record[0], record[2], record[4]
+        idx.entries.append((log_time, chunk_no, offset, channel))
+        idx.payload_bytes[channel] = idx.payload_bytes.get(channel, 0) + size
     elif isinstance(record, Schema):
         idx.schemas.setdefault(record.id, record)
     elif isinstance(record, Channel):
@@ -205,6 +209,7 @@ class McapRecording:
                         offered_qos_profiles=ch.metadata.get("offered_qos_profiles", ""),
                         type_hash=ch.metadata.get("topic_type_hash", ""))
                 t.count += counts.get(cid, 0)
+                t.size_bytes += f.payload_bytes.get(cid, 0)
         return [out[k] for k in sorted(out)]
 
     def message_count(self) -> int:

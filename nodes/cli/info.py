@@ -14,6 +14,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Summarise an MCAP recording (a file, or a directory of split files) like `ros2 bag info`. "
                     "Cut-off recordings are read up to their last complete chunk and flagged.")
     p.add_argument("path", help="an .mcap file or a rosbag2 bag directory")
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="also print each topic's size contribution (its serialized message bytes and share)")
     p.set_defaults(func=run)
 
 
@@ -21,5 +23,5 @@ def run(args: argparse.Namespace) -> int:
     """Print the info text; exit 0 (also for damaged files, which are flagged in the text)."""
     from msg_adapters.recording import format_info, open_recording
 
-    print(format_info(open_recording(args.path).info()))
+    print(format_info(open_recording(args.path).info(), verbose=args.verbose))
     return 0
