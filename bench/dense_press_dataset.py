@@ -6,10 +6,11 @@
 are 7000-10000 frames, and 7000 frames make 1.65 GB a recording (66 GB for 40). This script records the same
 objects (same designs, seeds, camera views and rendered input views: only the press campaign differs) with
 ``--frames`` frames each, fuses each recording into its sample at once and deletes the recording, so at most
-``--workers`` recordings exist at a time. Fused samples are kept under OUT/samples (a rerun resumes), and
-``assemble_dataset`` writes OUT/dataset as ``build-dataset`` would. ``--like MANIFEST`` keeps exactly the
-objects of an existing dataset (the split is a function of the object set, so the held-out objects then match
-and a baseline trained on that dataset's training images stays a fair reference).
+``--workers`` recordings exist at a time. Fused samples are kept under OUT/samples, one single-object dataset
+each (a rerun resumes), and ``assemble_dataset`` writes OUT/dataset as ``build-dataset`` would.
+``--like MANIFEST`` keeps exactly the objects of an existing dataset (the split is a function of the object
+set, so the held-out objects then match and a baseline trained on that dataset's training images stays a
+fair reference).
 
 Usage: python bench/dense_press_dataset.py --out DIR --calibration CAL [--frames 7000] [--workers 2]
        [--like data/dataset/manifest.json] [--objects N --test-objects K]
@@ -19,16 +20,13 @@ Then:  tactile-field train CONFIG (dataset: DIR/dataset) and tactile-field evalu
 from __future__ import annotations
 
 import argparse
-import json
 import multiprocessing
 import time
 from pathlib import Path
 
-import numpy as np
-
 from nodes.capture import record_stream
 from nodes.dataset_builder import BuildParams, assemble_dataset, recording_sample
-from tactile_field_ros.model.dataset import ObjectSample, read_manifest
+from tactile_field_ros.model.dataset import ObjectSample, load_object, read_manifest, write_dataset
 from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
 from tactile_field_ros.synth.objects import SynthObject, make_objects
 from tactile_field_ros.types import ValidationError
@@ -42,31 +40,30 @@ def shipped_objects(count: int = 40) -> list[tuple[int, SynthObject]]:
     return items + [(41, make_objects(1, "light", 41)[0])]
 
 
-def _sample_path(out: Path, name: str) -> Path:
-    return out / "samples" / f"{name}.npz"
+def _sample_dir(out: Path, name: str) -> Path:
+    return out / "samples" / name
 
 
-def save_sample(path: Path, sample: ObjectSample) -> None:
-    """Arrays + a JSON string (np.load reads it back without pickles)."""
-    meta = json.dumps({"object_id": sample.object_id, "kind": sample.kind, "metadata": sample.metadata})
-    np.savez(path, images=sample.images, c2w=sample.c2w, intrinsics=sample.intrinsics, field=sample.field,
-             meta=np.asarray(meta))
+def save_sample(path: Path, sample: ObjectSample, field_dtype: str) -> None:
+    """One fused object as a one-object dataset (the project's shard format: safetensors + manifest)."""
+    write_dataset(path, [sample], field_dtype=field_dtype, progress=False)
 
 
 def load_sample(path: Path) -> ObjectSample:
     """The inverse of :func:`save_sample`."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        return ObjectSample(object_id=meta["object_id"], kind=meta["kind"], split="train", images=z["images"],
-                            c2w=z["c2w"], intrinsics=z["intrinsics"], field=z["field"], metadata=meta["metadata"])
+    entry = read_manifest(path)["objects"][0]
+    arrays = load_object(path, entry)
+    return ObjectSample(object_id=entry["id"], kind=entry["kind"], split="train", images=arrays["images"],
+                        c2w=arrays["c2w"], intrinsics=arrays["intrinsics"], field=arrays["field"],
+                        metadata=entry["metadata"])
 
 
 def _one_object(job: tuple[Path, int, int, SynthObject, BuildParams]) -> str:
     """Record, fuse, delete; returns a log line. A capture without fusable contact leaves a .skip file."""
     out, frames, seed, obj, params = job
-    dst = _sample_path(out, obj.name)
-    skip = dst.with_suffix(".skip")
-    if dst.exists() or skip.exists():
+    dst = _sample_dir(out, obj.name)
+    skip = dst.with_name(f"{obj.name}.skip")
+    if (dst / "manifest.json").exists() or skip.exists():
         return f"{obj.name}: done before"
     t0 = time.monotonic()
     plan = plan_capture(obj, CaptureConfig(seed=seed, views=40, gelsight_frames=frames, image_width=128,
@@ -75,7 +72,7 @@ def _one_object(job: tuple[Path, int, int, SynthObject, BuildParams]) -> str:
     record_stream(capture_events(plan), rec, plan.metadata(), overwrite=True)
     t1 = time.monotonic()
     try:
-        save_sample(dst, recording_sample(rec, "train", params))
+        save_sample(dst, recording_sample(rec, "train", params), params.field_dtype)
         status = "fused"
     except ValidationError as exc:
         skip.write_text(str(exc))
@@ -108,13 +105,13 @@ def main() -> None:
     keep = None if args.like is None else {o["id"] for o in read_manifest(args.like.parent)["objects"]}
     samples, skipped = [], []
     for _, obj in sorted(objects, key=lambda item: f"{item[1].name}.mcap"):  # build-dataset's glob order
-        path = _sample_path(args.out, obj.name)
+        path = _sample_dir(args.out, obj.name)
         if keep is not None and obj.name not in keep:
             skipped.append(f"{obj.name}: not in {args.like}")
-        elif path.exists():
+        elif (path / "manifest.json").exists():
             samples.append(load_sample(path))
         else:
-            skipped.append(f"{obj.name}: {path.with_suffix('.skip').read_text()}")
+            skipped.append(f"{obj.name}: {path.with_name(f'{obj.name}.skip').read_text()}")
     extra = {"gelsight_frames": args.frames, "builder_script": "bench/dense_press_dataset.py"}
     manifest = assemble_dataset(samples, args.out / "dataset", params, skipped=skipped, extra=extra)
     print(f"wrote {manifest}: {len(samples)} objects; left out: {skipped}")
