@@ -21,10 +21,8 @@ from scipy.ndimage import binary_erosion
 
 from tactile_field_ros.model.checkpoint import load_checkpoint
 from tactile_field_ros.model.dataset import load_object, read_manifest
-from tactile_field_ros.model.losses import LossWeights
+from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.predict import SourceCamera, predict_field
-
-CONTACT_EPS = LossWeights().eps
 
 
 def mean_field(model: torch.nn.Module, arrays: dict[str, np.ndarray], views: list[int], shape: tuple[int, ...]

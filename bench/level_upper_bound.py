@@ -28,12 +28,11 @@ from scipy.ndimage import distance_transform_edt
 from tactile_field_ros.evaluation.metrics import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.report import EVAL_TAUS
 from tactile_field_ros.model.dataset import read_manifest
-from tactile_field_ros.model.losses import LossWeights
+from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.voxel_sampling import grid_points
 from tactile_field_ros.synth.objects import make_object
 
 KEYS = ("iou", "chamfer", "f1")
-CONTACT_EPS = LossWeights().eps  # a touched voxel, as the wMSE counts it
 
 
 def nearest_part(gt: np.ndarray, meta: dict) -> np.ndarray:

@@ -110,3 +110,11 @@ def test_voxel_sampling_refuses_bad_fractions_and_tolerates_empty_strata():
                            contact_fraction=0.3)
     assert idx.shape == (20000,) and np.isin(idx, obj).mean() == pytest.approx(0.5 + 0.5 * 0.1, abs=0.02)
     assert float(w.sum()) / len(w) == pytest.approx(1.0, rel=0.05)
+
+
+def test_voxel_sampling_draws_exactly_n_when_two_strata_round_up():
+    # n = 3 with two halves: each rounds to 2, which must not ask for -1 uniform draws
+    rng = np.random.default_rng(2)
+    obj, contact = np.arange(10, 20), np.arange(10, 12)
+    idx, w = sample_voxels(obj, 100, 3, rng, object_fraction=0.5, contact_index=contact, contact_fraction=0.5)
+    assert idx.shape == w.shape == (3,) and np.isin(idx, obj).all()

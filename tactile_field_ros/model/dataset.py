@@ -28,6 +28,7 @@ from torch.utils.data import Dataset
 from tqdm import tqdm
 
 from tactile_field_ros.model.camera import camera_feature, normalize_intrinsics, source_normalization
+from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.voxel_sampling import index_to_points, sample_voxels
 from tactile_field_ros.types import ValidationError
 
@@ -184,7 +185,8 @@ class TactileFieldDataset(Dataset):
 
     def __init__(self, root: str | os.PathLike[str], split: str | None = "train", *, side_views: int = 2,
                  voxel_samples: int | None = 4096, object_fraction: float = 0.5, seed: int = 0,
-                 views: list[int] | None = None, contact_fraction: float = 0.0, contact_eps: float = 0.02) -> None:
+                 views: list[int] | None = None, contact_fraction: float = 0.0,
+                 contact_eps: float = CONTACT_EPS) -> None:
         self.root = Path(root)
         self.manifest = read_manifest(self.root)
         if split is not None and split not in SPLITS:

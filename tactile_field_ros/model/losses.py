@@ -19,6 +19,8 @@ import torch
 # sharp enough to separate 0 from epsilon there (sigmoid(500 * -0.005) = 0.08 vs 0.92).
 DEFAULT_TAUS: tuple[float, ...] = (0.005, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65)
 DEFAULT_BETA = 500.0
+#: a contact (touched) voxel has S > CONTACT_EPS: above the GT epsilon 0.01 of untouched voxels, safe in float16
+CONTACT_EPS = 0.02
 
 
 @dataclass(frozen=True)
@@ -31,7 +33,7 @@ class LossWeights:
     lambda2: float = 1.0  # soft IoU inside L_v
     lambda3: float = 0.25  # photometric loss
     lambda4: float = 0.5  # volumetric loss
-    eps: float = 0.02  # contact: S > eps; above the GT epsilon 0.01 of untouched voxels (safe in float16)
+    eps: float = CONTACT_EPS  # contact: S > eps
     beta: float = DEFAULT_BETA
     taus: tuple[float, ...] = DEFAULT_TAUS
     lpips_weight: float = 1.0
@@ -42,8 +44,8 @@ def _weighted_mean(values: torch.Tensor, weights: torch.Tensor | None, mask: tor
     return (values * w).sum() / w.sum().clamp_min(1e-12)
 
 
-def weighted_mse(pred: torch.Tensor, target: torch.Tensor, *, eps: float = 0.02, w1: float = 0.8, w2: float = 0.2,
-                 weights: torch.Tensor | None = None) -> torch.Tensor:
+def weighted_mse(pred: torch.Tensor, target: torch.Tensor, *, eps: float = CONTACT_EPS, w1: float = 0.8,
+                 w2: float = 0.2, weights: torch.Tensor | None = None) -> torch.Tensor:
     r"""Weighted MSE between predicted and ground-truth tactile fields (paper eq. 9).
 
     .. math::

@@ -47,7 +47,9 @@ def sample_voxels(object_index: np.ndarray, total: int, n: int, rng: np.random.G
     fracs = [frac if len(idx) else 0.0 for idx, frac in strata]
     if sum(fracs) > 1.0:
         raise ValueError(f"sample_voxels: object_fraction + contact_fraction = {sum(fracs)} > 1")
-    counts = [int(round(n * f)) for f in fracs]
+    counts: list[int] = []
+    for f in fracs:  # rounding must not overshoot n (two halves of an odd n both round up)
+        counts.append(min(int(round(n * f)), n - sum(counts)))
     draws = [rng.integers(0, total, size=n - sum(counts))]
     draws += [idx[rng.integers(0, len(idx), size=k)] for (idx, _), k in zip(strata, counts) if k]
     chosen = np.concatenate(draws)
