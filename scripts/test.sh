@@ -7,4 +7,7 @@ cd "$(dirname "$0")/.."
 scripts/setup_env.sh --dev
 # The venv's tools (pymcap-cli, colcon, ruff) are called by the tests as commands.
 export PATH="$PWD/.venv/bin:$PATH"
+# ROS 2 Jazzy for the rclpy, launch and rosbag2 tests (sourced, /opt/ros/jazzy or the shared core).
+# shellcheck source=scripts/ros2_env.sh
+. scripts/ros2_env.sh
 exec .venv/bin/python -m pytest "$@"

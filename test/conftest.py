@@ -32,3 +32,27 @@ def external_dir() -> Path:
 def repo_root() -> Path:
     """The repository root (the ament_python package)."""
     return REPO_ROOT
+
+
+@pytest.fixture(scope="session")
+def ros2() -> dict[str, str]:
+    """The environment for ROS 2 processes; skips (with the reason) where no ROS 2 Jazzy is found."""
+    from ros2_support import ros2_missing_reason, ros_env
+
+    reason = ros2_missing_reason()
+    if reason:
+        pytest.skip(reason)
+    return ros_env()
+
+
+@pytest.fixture(scope="session")
+def ros2_install(ros2: dict[str, str], tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
+    """``colcon build`` of this package against the ROS 2 in use, once per run: the sourced install's env.
+
+    ``ros2 run`` / ``ros2 launch`` / ``launch_test`` started with it run the installed package, as a
+    user's workstation does after ``source install/setup.bash``.
+    """
+    from ros2_support import colcon_build, installed_env
+
+    prefix = colcon_build(REPO_ROOT, tmp_path_factory.mktemp("ros2_ws"))
+    return installed_env(prefix)
