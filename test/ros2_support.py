@@ -67,7 +67,8 @@ def colcon_build(repo_root: Path, workspace: Path, timeout_s: float = 300) -> Pa
         cwd=workspace, env=ros_env(), capture_output=True, text=True, timeout=timeout_s,
     )
     if proc.returncode != 0:
-        raise RuntimeError(f"colcon build failed (exit {proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+        raise RuntimeError(f"colcon build failed (exit {proc.returncode}):\n"
+                           f"{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
     return workspace / "install" / PACKAGE
 
 
