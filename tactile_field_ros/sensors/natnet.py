@@ -12,6 +12,10 @@ timecode and sub-timecode, float64 timestamp (s), uint64 camera mid-exposure, da
 transmit stamps (hi-res clock ticks), int16 frame params (bit 0 recording, bit 1 tracked models
 changed) and an int32 end-of-data marker 0. This is what Motive 2.x sends (checked byte-for-byte
 against a Motive 2.1 capture in the tests).
+
+Packets arrive from the network and are untrusted: every count is checked against the bytes left
+before anything is read or allocated for it, and :class:`NatNetError` is the only error the decoder
+raises for a bad packet.
 """
 
 from __future__ import annotations
@@ -20,7 +24,13 @@ import struct
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from tactile_field_ros.validation import ValidationError
+
 NAT_FRAMEOFDATA = 7
+
+
+class NatNetError(ValidationError):
+    """A packet that is not a well-formed NatNet 3.x FrameOfData (truncated, bad count, trailing bytes)."""
 
 
 @dataclass(frozen=True)
@@ -91,8 +101,21 @@ class NatNetFrame:
         return bool(self.params & 0x02)
 
 
+# Smallest wire size of one item of each counted list, so a count is checked before it is trusted.
+_MARKER_SET_MIN = 5  # NUL-terminated name + int32 count
+_MARKER_SIZE = struct.calcsize("<3f")
+_RIGID_BODY_FMT = "<i3f4ffh"
+_RIGID_BODY_SIZE = struct.calcsize(_RIGID_BODY_FMT)
+_SKELETON_MIN = struct.calcsize("<ii")
+_LABELED_MARKER_FMT = "<I3ffhf"
+_LABELED_MARKER_SIZE = struct.calcsize(_LABELED_MARKER_FMT)
+_DEVICE_MIN = struct.calcsize("<ii")
+_CHANNEL_MIN = struct.calcsize("<i")
+_SAMPLE_SIZE = struct.calcsize("<f")
+
+
 def _rigid_body(rb: NatNetRigidBody) -> bytes:
-    return struct.pack("<i3f4ffh", rb.body_id, *rb.position, *rb.orientation, rb.mean_error, rb.params)
+    return struct.pack(_RIGID_BODY_FMT, rb.body_id, *rb.position, *rb.orientation, rb.mean_error, rb.params)
 
 
 def _devices(devs: Sequence[NatNetAnalogDevice]) -> bytes:
@@ -122,7 +145,7 @@ def encode_frame_of_data(frame: NatNetFrame) -> bytes:
     out.append(struct.pack("<i", len(frame.labeled_markers)))
     for m in frame.labeled_markers:
         packed_id = ((m.model_id & 0xFFFF) << 16) | (m.marker_id & 0xFFFF)
-        out.append(struct.pack("<I3ffhf", packed_id, *m.position, m.size, m.params, m.residual))
+        out.append(struct.pack(_LABELED_MARKER_FMT, packed_id, *m.position, m.size, m.params, m.residual))
     out.append(_devices(frame.force_plates))
     out.append(_devices(frame.devices))
     out.append(struct.pack("<IIdQQQhi", frame.timecode, frame.timecode_sub, frame.timestamp,
@@ -130,11 +153,13 @@ def encode_frame_of_data(frame: NatNetFrame) -> bytes:
                            frame.params, 0))
     payload = b"".join(out)
     if len(payload) > 0xFFFF:
-        raise ValueError(f"encode_frame_of_data: payload of {len(payload)} bytes does not fit a NatNet packet")
+        raise NatNetError(f"encode_frame_of_data: payload of {len(payload)} bytes does not fit a NatNet packet")
     return struct.pack("<HH", NAT_FRAMEOFDATA, len(payload)) + payload
 
 
 class _Reader:
+    """A cursor over one payload that refuses to read past its end."""
+
     def __init__(self, data: bytes) -> None:
         self.data = data
         self.pos = 0
@@ -142,72 +167,82 @@ class _Reader:
     def take(self, fmt: str) -> tuple:
         size = struct.calcsize(fmt)
         if self.pos + size > len(self.data):
-            raise ValueError(f"NatNet FrameOfData: truncated at byte {self.pos} (need {size} more)")
+            raise NatNetError(f"NatNet FrameOfData: truncated at byte {self.pos} (need {size} more)")
         values = struct.unpack_from(fmt, self.data, self.pos)
         self.pos += size
         return values
 
+    def count(self, what: str, item_size: int) -> int:
+        """An int32 count of ``what``, refused when negative or larger than the bytes left could hold."""
+        at = self.pos
+        (n,) = self.take("<i")
+        if n < 0:
+            raise NatNetError(f"NatNet FrameOfData: negative {what} count {n} at byte {at}")
+        left = len(self.data) - self.pos
+        if n * item_size > left:
+            raise NatNetError(f"NatNet FrameOfData: {what} count {n} at byte {at} needs at least "
+                              f"{n * item_size} bytes, {left} left")
+        return n
+
     def cstring(self) -> str:
         end = self.data.find(b"\x00", self.pos)
         if end < 0:
-            raise ValueError(f"NatNet FrameOfData: unterminated name at byte {self.pos}")
+            raise NatNetError(f"NatNet FrameOfData: unterminated name at byte {self.pos}")
         text = self.data[self.pos:end].decode("utf-8", errors="replace")
         self.pos = end + 1
         return text
 
     def rigid_body(self) -> NatNetRigidBody:
-        v = self.take("<i3f4ffh")
+        v = self.take(_RIGID_BODY_FMT)
         return NatNetRigidBody(v[0], v[1:4], v[4:8], v[8], v[9])
 
-    def devices(self) -> tuple[NatNetAnalogDevice, ...]:
-        (count,) = self.take("<i")
+    def devices(self, what: str) -> tuple[NatNetAnalogDevice, ...]:
         devs = []
-        for _ in range(count):
-            dev_id, n_channels = self.take("<ii")
+        for _ in range(self.count(what, _DEVICE_MIN)):
+            (dev_id,) = self.take("<i")
             channels = []
-            for _ in range(n_channels):
-                (n,) = self.take("<i")
+            for _ in range(self.count(f"{what} channel", _CHANNEL_MIN)):
+                n = self.count(f"{what} sample", _SAMPLE_SIZE)
                 channels.append(self.take(f"<{n}f"))
             devs.append(NatNetAnalogDevice(dev_id, tuple(channels)))
         return tuple(devs)
 
 
 def decode_frame_of_data(packet: bytes) -> NatNetFrame:
-    """Parse a whole FrameOfData packet (header + payload) in the NatNet 3.x layout."""
+    """Parse a whole FrameOfData packet (header + payload) in the NatNet 3.x layout; NatNetError if malformed."""
     if len(packet) < 4:
-        raise ValueError("NatNet packet: shorter than its 4-byte header")
+        raise NatNetError("NatNet packet: shorter than its 4-byte header")
     message_id, size = struct.unpack_from("<HH", packet, 0)
     if message_id != NAT_FRAMEOFDATA:
-        raise ValueError(f"NatNet packet: message id {message_id} is not FrameOfData ({NAT_FRAMEOFDATA})")
+        raise NatNetError(f"NatNet packet: message id {message_id} is not FrameOfData ({NAT_FRAMEOFDATA})")
     if len(packet) != 4 + size:
-        raise ValueError(f"NatNet packet: header says {size} payload bytes, packet has {len(packet) - 4}")
-    r = _Reader(packet[4:])
-    frame_number, n_sets = r.take("<ii")
+        raise NatNetError(f"NatNet packet: header says {size} payload bytes, packet has {len(packet) - 4}")
+    r = _Reader(bytes(packet[4:]))
+    (frame_number,) = r.take("<i")
     sets = []
-    for _ in range(n_sets):
+    for _ in range(r.count("marker set", _MARKER_SET_MIN)):
         name = r.cstring()
-        (n,) = r.take("<i")
+        n = r.count("marker", _MARKER_SIZE)
         sets.append((name, tuple(r.take("<3f") for _ in range(n))))
-    (n_other,) = r.take("<i")
+    n_other = r.count("unlabelled marker", _MARKER_SIZE)
     other = tuple(r.take("<3f") for _ in range(n_other))
-    (n_rb,) = r.take("<i")
+    n_rb = r.count("rigid body", _RIGID_BODY_SIZE)
     bodies = tuple(r.rigid_body() for _ in range(n_rb))
-    (n_skel,) = r.take("<i")
     skeletons = []
-    for _ in range(n_skel):
-        skel_id, n = r.take("<ii")
+    for _ in range(r.count("skeleton", _SKELETON_MIN)):
+        (skel_id,) = r.take("<i")
+        n = r.count("skeleton rigid body", _RIGID_BODY_SIZE)
         skeletons.append((skel_id, tuple(r.rigid_body() for _ in range(n))))
-    (n_lab,) = r.take("<i")
     labeled = []
-    for _ in range(n_lab):
-        v = r.take("<I3ffhf")
+    for _ in range(r.count("labelled marker", _LABELED_MARKER_SIZE)):
+        v = r.take(_LABELED_MARKER_FMT)
         labeled.append(NatNetLabeledMarker(v[0] >> 16, v[0] & 0xFFFF, v[1:4], v[4], v[5], v[6]))
-    plates = r.devices()
-    devices = r.devices()
+    plates = r.devices("force plate")
+    devices = r.devices("device")
     tc, tc_sub, ts, mid, received, transmit, params = r.take("<IIdQQQh")
     if r.pos + 4 <= len(r.data):
         r.take("<i")  # end-of-data marker
     if r.pos != len(r.data):
-        raise ValueError(f"NatNet FrameOfData: {len(r.data) - r.pos} unexpected trailing bytes")
+        raise NatNetError(f"NatNet FrameOfData: {len(r.data) - r.pos} unexpected trailing bytes")
     return NatNetFrame(frame_number, bodies, tuple(sets), other, tuple(skeletons), tuple(labeled), plates, devices,
                        tc, tc_sub, ts, mid, received, transmit, params)

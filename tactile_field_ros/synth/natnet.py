@@ -13,6 +13,7 @@ from collections.abc import Iterator
 from tactile_field_ros.sensors.natnet import (  # noqa: F401 - re-exported
     NAT_FRAMEOFDATA,
     NatNetAnalogDevice,
+    NatNetError,
     NatNetFrame,
     NatNetLabeledMarker,
     NatNetRigidBody,
