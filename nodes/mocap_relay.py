@@ -6,12 +6,14 @@ Listens on the NatNet data port (unicast, or joins the multicast group), decodes
 and publishes the bodies named in ``bodies`` ("<natnet id>:<name>"): ``camera``, ``gelsight`` and
 ``object`` on ``mocap/<name>/pose``, every named body on ``/tf`` (``world`` -> ``<name>``). Bodies
 whose tracking-valid flag is clear are not published (PoseStamped cannot say "lost"), so the
-consumers see a gap, which their pose buffers refuse to bridge. A packet that does not decode is
-logged, counted and dropped.
+consumers see a gap, which their pose buffers refuse to bridge. A packet that does not decode, or
+whose own timestamp (``stamp_source: natnet``) is not a stamp a ROS message can carry (NaN, inf,
+negative, past builtin_interfaces/Time), is logged, counted and dropped.
 """
 
 from __future__ import annotations
 
+import math
 import socket
 import struct
 import time
@@ -21,10 +23,11 @@ from typing import Any
 
 import numpy as np
 
+from msg_adapters.convert.stamps import MAX_STAMP_NS
 from nodes.component import Component, Out, param
 from nodes.rclpy_host import run_component
 from tactile_field_ros.geometry import Pose
-from tactile_field_ros.sensors.natnet import NAT_FRAMEOFDATA, decode_frame_of_data
+from tactile_field_ros.sensors.natnet import NAT_FRAMEOFDATA, NatNetError, decode_frame_of_data
 from tactile_field_ros.types import PoseSample
 from tactile_field_ros.validation import ValidationError
 
@@ -60,6 +63,23 @@ def parse_bodies(entries: list) -> dict[int, str]:
             raise ValidationError(f"parameter 'bodies': empty or duplicate entry {entry!r}")
         out[body_id] = name
     return out
+
+
+def natnet_stamp_ns(timestamp_s: float, clock_offset_ns: int) -> int:
+    """A frame's float64 seconds + offset -> integer ns, refusing what no ROS stamp can hold.
+
+    The timestamp comes off the network: NaN or inf (or a finite value whose nanoseconds overflow
+    a float) would raise in ``round()``, and a huge finite one would only fail later, when a message
+    is built, so both are refused here by name.
+    """
+    ns = timestamp_s * 1e9
+    if not math.isfinite(ns):
+        raise ValidationError(f"NatNet timestamp {timestamp_s!r} s is not a finite number of nanoseconds")
+    stamp = round(ns) + clock_offset_ns
+    if not 0 <= stamp <= MAX_STAMP_NS:
+        raise ValidationError(f"NatNet timestamp {timestamp_s!r} s + offset {clock_offset_ns} ns is outside "
+                              f"[0, {MAX_STAMP_NS}] ns")
+    return stamp
 
 
 class MocapRelayNode(Component):
@@ -117,18 +137,20 @@ class MocapRelayNode(Component):
             return
         try:
             frame = decode_frame_of_data(data)
-        except (ValueError, struct.error) as exc:
+        except NatNetError as exc:
             self.counts["undecodable"] += 1
             self.log.warning("mocap_relay: dropped an undecodable FrameOfData: %s", exc)
             return
         self.counts["frames"] += 1
         if self.params.stamp_source == "natnet":
-            stamp = int(round(frame.timestamp * 1e9)) + self.params.clock_offset_ns
+            try:
+                stamp = natnet_stamp_ns(frame.timestamp, self.params.clock_offset_ns)
+            except ValidationError as exc:
+                self.counts["bad_stamp"] += 1
+                self.log.warning("mocap_relay: dropped frame %d: %s", frame.frame_number, exc)
+                return
         else:
             stamp = receive_ns
-        if stamp < 0:
-            self.counts["negative_stamp"] += 1
-            return
         tf = []
         for rb in frame.rigid_bodies:
             name = self.bodies.get(rb.body_id)

@@ -1,21 +1,23 @@
 # Copyright 2026 The tactile_field_ros Authors
 # SPDX-License-Identifier: Apache-2.0
-"""mocap_relay: a real Motive capture decodes to the published pose; simulated packets over loopback UDP."""
+"""mocap_relay: a real Motive capture decodes to the published pose; simulated and hostile packets over loopback UDP."""
 
 from __future__ import annotations
 
 import json
 import socket
+import time
 
 import numpy as np
 import pytest
 
 from msg_adapters import registry
+from msg_adapters.convert.stamps import MAX_STAMP_NS
 from nodes.local_host import LocalHost
-from nodes.mocap_relay import MocapRelayNode, MocapRelayParams, parse_bodies
+from nodes.mocap_relay import MocapRelayNode, MocapRelayParams, natnet_stamp_ns, parse_bodies
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.synth.mocap_sim import MocapBody, MocapConfig, simulate_mocap
-from tactile_field_ros.synth.natnet import mocap_packets
+from tactile_field_ros.synth.natnet import NatNetFrame, NatNetRigidBody, encode_frame_of_data, mocap_packets
 from tactile_field_ros.synth.trajectory import Trajectory
 from tactile_field_ros.types import ValidationError
 
@@ -99,3 +101,67 @@ def test_body_list_is_validated() -> None:
         MocapRelayNode(MocapRelayParams(bodies=["camera"]))
     with pytest.raises(ValidationError, match="duplicate"):
         parse_bodies(["1:a", "1:b"])
+
+
+def _gelsight_frame(timestamp_s: float, frame_number: int) -> bytes:
+    body = NatNetRigidBody(2, (0.1, 0.2, 0.3), (0.0, 0.0, 0.0, 1.0))
+    return encode_frame_of_data(NatNetFrame(frame_number, (body,), timestamp=timestamp_s))
+
+
+BAD_TIMESTAMPS = (float("nan"), float("inf"), float("-inf"), 1e300, 3e9, -5.0)  # 3e9 s: past int32 seconds
+
+
+def test_frames_with_unusable_natnet_timestamps_over_udp_are_dropped_and_counted() -> None:
+    port = free_udp_port()
+    relay = MocapRelayNode(MocapRelayParams(local_address="127.0.0.1", data_port=port, stamp_source="natnet"))
+    host = LocalHost([relay])
+    sink = Collect()
+    host.add_sink(sink)
+    host.start()
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
+        for k, bad in enumerate(BAD_TIMESTAMPS):
+            tx.sendto(_gelsight_frame(bad, 2 * k), ("127.0.0.1", port))
+            tx.sendto(_gelsight_frame(1.0 + k, 2 * k + 1), ("127.0.0.1", port))
+    stats = host.run(until_ns=20_000_000)
+    host.close()
+    stamps = [p.stamp for t, _, _, p in sink.items if t == "mocap/gelsight/pose"]
+    assert stamps == [(1 + k) * 10**9 for k in range(len(BAD_TIMESTAMPS))]
+    assert relay.counts["bad_stamp"] == len(BAD_TIMESTAMPS) and relay.counts["frames"] == 2 * len(BAD_TIMESTAMPS)
+    assert not stats.dropped  # refused by the relay itself, never an exception out of its timer
+
+
+def test_natnet_stamp_limits_are_those_of_a_ros_time() -> None:
+    assert natnet_stamp_ns(1356.1166666666666, 0) == 1_356_116_666_667
+    assert natnet_stamp_ns(0.0, MAX_STAMP_NS) == MAX_STAMP_NS
+    with pytest.raises(ValidationError, match="outside"):
+        natnet_stamp_ns(0.0, MAX_STAMP_NS + 1)
+    with pytest.raises(ValidationError, match="outside"):
+        natnet_stamp_ns(1.0, -2 * 10**9)
+    with pytest.raises(ValidationError, match="not a finite"):
+        natnet_stamp_ns(float("nan"), 0)
+
+
+def test_rclpy_relay_survives_a_nan_timestamp_over_udp(ros2_install: dict[str, str], tmp_path) -> None:
+    from ros2_support import RosProcess
+
+    port = free_udp_port()
+    relay_cmd = ["ros2", "run", "tactile_field_ros", "mocap_relay", "--ros-args", "-p", "local_address:=127.0.0.1",
+                 "-p", f"data_port:={port}", "-p", "stamp_source:=natnet"]
+    echo_cmd = ["ros2", "topic", "echo", "--once", "--qos-reliability", "best_effort", "/mocap/gelsight/pose",
+                "geometry_msgs/msg/PoseStamped"]
+    with RosProcess(relay_cmd, ros2_install, log_path=tmp_path / "relay.log") as relay, \
+            RosProcess(echo_cmd, ros2_install, log_path=tmp_path / "echo.log") as echo, \
+            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
+        deadline = time.monotonic() + 90  # discovery on a loaded machine can take a while
+        k = 0
+        while time.monotonic() < deadline and echo.proc.poll() is None and relay.proc.poll() is None:
+            tx.sendto(_gelsight_frame(float("nan"), 2 * k), ("127.0.0.1", port))
+            tx.sendto(_gelsight_frame(7.0, 2 * k + 1), ("127.0.0.1", port))
+            k += 1
+            time.sleep(0.1)
+        alive = relay.proc.poll() is None
+        got = echo.wait(timeout_s=10)
+        log = relay.stop()
+    assert alive, f"mocap_relay died after a NaN timestamp:\n{log.output[-3000:]}"
+    assert "frame_id: world" in got.output and "sec: 7" in got.output, got.output[-2000:]
+    assert "NatNet timestamp nan s is not a finite number" in log.output
