@@ -6,11 +6,15 @@ Why: recordings, nodes and tests must agree on one definition of every message t
 CDR always goes through rosbags' Jazzy typestore (it runs without a ROS install and
 reproduces rclpy's bytes), while message *classes* for building messages come from the
 installed ROS 2 Python packages when rclpy is importable, so nodes hand real rclpy
-messages to publishers. That switch lives in :func:`message_class_source` only.
+messages to publishers. A type no built rosidl package provides (a custom type registered
+from a recording's schema) keeps the typestore's class even then: rclpy can only import
+what ``colcon build`` generated. That switch lives in :func:`message_class_source` only.
 """
 
 from __future__ import annotations
 
+import functools
+import importlib
 import importlib.util
 import re
 from collections.abc import Callable
@@ -30,8 +34,11 @@ __all__ = [
     "message_definition",
     "msg_class",
     "normalize_typename",
+    "rclpy_available",
+    "rosidl_class",
     "register_definition",
     "serialize",
+    "to_store_instance",
     "type_hash",
 ]
 
@@ -74,16 +81,33 @@ def _require(typename: str) -> str:
     return name
 
 
+@functools.cache
+def rclpy_available() -> bool:
+    """Whether rclpy (and so the installed ROS 2 message packages) can be imported here."""
+    return importlib.util.find_spec("rclpy") is not None
+
+
+def rosidl_class(typename: str) -> type | None:
+    """The class a built rosidl package generated for ``pkg/msg/Type``, or None where none is installed."""
+    package, _, type_name = normalize_typename(typename).split("/")
+    if not package.isidentifier() or importlib.util.find_spec(package) is None:
+        return None
+    try:
+        module = importlib.import_module(f"{package}.msg")
+    except ModuleNotFoundError:
+        return None  # a Python package of that name that is no message package
+    return getattr(module, type_name, None)
+
+
 def message_class_source() -> Callable[[str], type]:
     """Return the function mapping a typename to the class used to *build* messages.
 
     With rclpy importable, that is the installed ROS 2 package's class (what publishers
-    accept); otherwise the rosbags dataclass. CDR never depends on this choice.
+    accept), or the rosbags dataclass for a type no installed package provides; without
+    rclpy always the rosbags dataclass. CDR never depends on this choice.
     """
-    if importlib.util.find_spec("rclpy") is not None:
-        from rosidl_runtime_py.utilities import get_message  # type: ignore[import-not-found]
-
-        return get_message
+    if rclpy_available():
+        return lambda name: rosidl_class(name) or TYPESTORE.types[name]
     return lambda name: TYPESTORE.types[name]
 
 
@@ -93,8 +117,11 @@ def msg_class(typename: str) -> type:
     return message_class_source()(name)
 
 
-def _to_store_instance(msg: Any, typename: str) -> Any:
-    """Rebuild a foreign (e.g. rclpy) message as the rosbags dataclass rosbags can serialise."""
+def to_store_instance(msg: Any, typename: str) -> Any:
+    """Rebuild a foreign (e.g. rclpy) message as the rosbags dataclass rosbags can serialise.
+
+    Any object with the type's fields as attributes is accepted; a typestore instance is returned as is.
+    """
     cls = TYPESTORE.types[typename]
     if isinstance(msg, cls):
         return msg
@@ -109,7 +136,7 @@ def _to_store_instance(msg: Any, typename: str) -> Any:
 def _convert_field(value: Any, nodetype: int, spec: Any) -> Any:
     # rosbags Nodetype: BASE=1, NAME=2, ARRAY=3, SEQUENCE=4
     if nodetype == 2:
-        return _to_store_instance(value, spec)
+        return to_store_instance(value, spec)
     if nodetype in (3, 4):
         (inner_type, inner_spec), _ = spec
         if int(inner_type) == 1 and inner_spec[0] != "string":
@@ -133,7 +160,7 @@ def serialize(msg: Any, typename: str) -> bytes:
     """Serialise ``msg`` to little-endian CDR with the 4-byte encapsulation header (as rclpy)."""
     name = _require(typename)
     try:
-        return bytes(TYPESTORE.serialize_cdr(_to_store_instance(msg, name), name, little_endian=True))
+        return bytes(TYPESTORE.serialize_cdr(to_store_instance(msg, name), name, little_endian=True))
     except (AttributeError, TypeError, ValueError, KeyError) as exc:
         raise TypeError(f"msg: cannot serialise as {name}: {exc}") from exc
 

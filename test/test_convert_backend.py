@@ -11,23 +11,62 @@ import pytest
 
 from msg_adapters import typestore as ts
 from msg_adapters.convert import _backend
+from msg_adapters.convert.stamps import header_msg
+
+#: Whether make() builds rclpy messages here (a sourced ROS 2) or rosbags dataclasses.
+RCLPY = ts.rclpy_available()
 
 
-def test_make_fills_rosidl_zero_values_and_serialises():
-    marker = _backend.make("visualization_msgs/msg/Marker", ns="a")
-    assert (marker.ns, marker.id, marker.header.frame_id, marker.pose.orientation.w, marker.text) == ("a", 0, "", 0, "")
-    assert marker.points == [] and marker.texture.data.dtype == np.uint8
+def _rosbags_make(typename: str, **values):
+    """make() with the rosbags backend, whichever backend this environment uses."""
+    return _backend._build(ts.TYPESTORE.types[typename], typename, values)
+
+
+def _assert_sequence_form(value, dtype: type, typecode: str, rclpy: bool) -> None:
+    """A numeric sequence is array.array under rclpy and a numpy array under rosbags."""
+    if rclpy:
+        assert isinstance(value, array.array) and value.typecode == typecode
+    else:
+        assert isinstance(value, np.ndarray) and value.dtype == dtype
+
+
+@pytest.mark.parametrize("backend", ["rosbags", "in use"])
+def test_make_fills_rosidl_default_values_and_serialises(backend):
+    build = _rosbags_make if backend == "rosbags" else _backend.make
+    rclpy = RCLPY and backend == "in use"
+    marker = build("visualization_msgs/msg/Marker", ns="a")
+    # Quaternion declares w = 1 in its .msg: rclpy fills it, the rosbags backend must too.
+    got = (marker.ns, marker.id, marker.header.frame_id, marker.pose.orientation.w, marker.text)
+    assert got == ("a", 0, "", 1.0, "")
+    assert marker.points == [] and len(marker.texture.data) == 0
+    _assert_sequence_form(marker.texture.data, np.uint8, "B", rclpy)
     back = ts.deserialize(ts.serialize(marker, "visualization_msgs/msg/Marker"), "visualization_msgs/msg/Marker")
-    assert back.ns == "a"
-    info = _backend.make("sensor_msgs/msg/CameraInfo")
-    assert info.k.shape == (9,) and info.d.shape == (0,)
+    assert (back.ns, back.pose.orientation.w) == ("a", 1.0)
+    assert build("sensor_msgs/msg/NavSatStatus").status == -2  # STATUS_UNKNOWN, the other declared default
+    info = build("sensor_msgs/msg/CameraInfo")
+    assert isinstance(info.k, np.ndarray) and info.k.shape == (9,)  # fixed-size: numpy in both backends
+    assert len(info.d) == 0
+    _assert_sequence_form(info.d, np.float64, "d", rclpy)
 
 
-def test_make_converts_array_likes_and_refuses_unknown_fields():
-    img = _backend.make("sensor_msgs/msg/Image", data=[1, 2, 3])
-    assert img.data.dtype == np.uint8 and img.data.tolist() == [1, 2, 3]
+@pytest.mark.parametrize("backend", ["rosbags", "in use"])
+def test_make_converts_array_likes_and_refuses_unknown_fields(backend):
+    build = _rosbags_make if backend == "rosbags" else _backend.make
+    img = build("sensor_msgs/msg/Image", data=[1, 2, 3])
+    _assert_sequence_form(img.data, np.uint8, "B", RCLPY and backend == "in use")
+    assert _backend.as_numpy(img.data, np.uint8).tolist() == [1, 2, 3]
     with pytest.raises(TypeError, match="no field"):
-        _backend.make("sensor_msgs/msg/Image", pixels=[1])
+        build("sensor_msgs/msg/Image", pixels=[1])
+
+
+def test_make_of_a_custom_type_nests_standard_messages_of_either_backend():
+    # A registered custom type has no rosidl package, so it keeps the rosbags class even under rclpy,
+    # while its Header comes from header_msg() in the backend in use (rclpy there).
+    name = ts.register_definition("tf_test_pkg/msg/StampedCount",
+                                  "std_msgs/Header header\nint32 count\n")
+    msg = _backend.make(name, header=header_msg(5_000_000_007, "object"), count=3)
+    back = ts.deserialize(ts.serialize(msg, name), name)
+    assert (back.header.stamp.sec, back.header.stamp.nanosec, back.header.frame_id, back.count) == (5, 7, "object", 3)
 
 
 def test_rclpy_forms_of_numeric_arrays():

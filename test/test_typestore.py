@@ -69,10 +69,20 @@ def test_register_custom_type_roundtrip_and_legacy_name():
     name = ts.register_definition("tf_test_pkg/Thing", "int32 a\nstring b\n")
     assert name == "tf_test_pkg/msg/Thing" and ts.has_type("tf_test_pkg/Thing")
     cls = ts.msg_class(name)
+    # No built rosidl package provides it, so even with rclpy the class is the typestore's.
+    assert ts.rosidl_class(name) is None and cls is ts.TYPESTORE.types[name]
     data = ts.serialize(cls(a=7, b="x"), name)
     assert data[:4] == b"\x00\x01\x00\x00"
     out = ts.deserialize(data, "tf_test_pkg/Thing")
     assert (out.a, out.b) == (7, "x")
+
+
+def test_standard_types_use_rclpy_classes_when_rclpy_is_installed():
+    cls = ts.msg_class("geometry_msgs/msg/Quaternion")
+    if ts.rclpy_available():
+        assert cls.__module__.startswith("geometry_msgs.msg") and cls is ts.rosidl_class("geometry_msgs/Quaternion")
+    else:
+        assert cls is ts.TYPESTORE.types["geometry_msgs/msg/Quaternion"]
 
 
 def test_foreign_object_with_attributes_is_serialised_like_the_dataclass():

@@ -3,9 +3,10 @@
 """The one place where rosbags dataclasses and rclpy message classes differ.
 
 Why: rosbags dataclasses have no defaults and want numpy arrays for numeric array fields, while
-rclpy classes fill defaults themselves and want ``array.array`` for numeric sequences (numpy only for
-fixed-size arrays). Converters call :func:`make` with numpy arrays and never look at the backend;
-readers call :func:`as_numpy`, which accepts numpy arrays, ``array.array``, bytes and lists alike.
+rclpy classes fill rosidl's defaults themselves (``Quaternion.w`` is 1) and hold numeric sequences as
+``array.array`` (numpy only for fixed-size arrays). Converters call :func:`make` with numpy arrays and
+never look at the backend; readers call :func:`as_numpy`, which accepts numpy arrays, ``array.array``,
+bytes and lists alike. Either way a message built here serialises to the same CDR bytes.
 """
 
 from __future__ import annotations
@@ -17,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from msg_adapters.typestore import TYPESTORE, msg_class, normalize_typename
+from msg_adapters.typestore import TYPESTORE, msg_class, normalize_typename, rclpy_available, to_store_instance
 
-__all__ = ["as_numpy", "make", "plain_factory"]
+__all__ = ["ROSIDL_DEFAULTS", "as_numpy", "make", "plain_factory"]
 
 # rosbags Nodetype values: BASE=1, NAME=2, ARRAY=3 (fixed size), SEQUENCE=4 (variable size).
 _BASE, _NAME, _ARRAY, _SEQUENCE = 1, 2, 3, 4
@@ -35,6 +36,13 @@ _ARRAY_TYPECODES = {
     "uint32": "I", "int64": "q", "uint64": "Q", "float32": "f", "float64": "d",
 }
 _ZERO_BASE = {"string": "", "bool": False}
+#: The non-zero defaults Jazzy's message definitions declare (``float64 w 1``). rclpy's classes fill
+#: them themselves; rosbags keeps no defaults, so its messages take them from here. A test builds every
+#: type's default message with both backends and compares the CDR, so a missing entry shows there.
+ROSIDL_DEFAULTS: dict[str, dict[str, Any]] = {
+    "geometry_msgs/msg/Quaternion": {"w": 1.0},
+    "sensor_msgs/msg/NavSatStatus": {"status": -2},
+}
 
 
 def _is_rosbags(cls: type) -> bool:
@@ -56,11 +64,11 @@ def plain_factory(typename: str) -> type:
 
 
 def _default(nodetype: int, spec: Any) -> Any:
-    """The zero value rosidl gives a field (rclpy does this itself; rosbags has no defaults)."""
+    """The zero value rosidl gives a rosbags field (rclpy does this itself; rosbags has no defaults)."""
     if nodetype == _BASE:
         return _ZERO_BASE.get(spec[0], 0.0 if spec[0].startswith("float") else 0)
     if nodetype == _NAME:
-        return make(spec)
+        return _build(TYPESTORE.types[spec], spec, {})
     (inner_type, inner_spec), size = spec
     if int(inner_type) == _BASE and inner_spec[0] in _NUMPY_DTYPES:
         return np.zeros(size if nodetype == _ARRAY else 0, dtype=_NUMPY_DTYPES[inner_spec[0]])
@@ -77,26 +85,37 @@ def _numeric(value: Any, base: str, nodetype: int, rosbags: bool) -> Any:
     return array.array(_ARRAY_TYPECODES[base], arr.tobytes())
 
 
-def make(typename: str, **values: Any) -> Any:
-    """Build a ``typename`` message from keyword arguments; omitted fields get rosidl's zero values.
+def _as_store(value: Any, nodetype: int, spec: Any) -> Any:
+    """A message-typed value for a rosbags parent: rclpy messages become typestore instances.
 
-    Numeric array fields may be given as any array-like: they are converted to what the backend's
-    class expects (numpy for rosbags and fixed-size rclpy arrays, ``array.array`` for rclpy sequences).
+    Only a type no rosidl package provides (a registered custom type) has a rosbags class while
+    rclpy is in use; its nested standard messages, built with rclpy, are converted here.
     """
-    name = normalize_typename(typename)
-    cls = _class(name)
+    if nodetype == _NAME:
+        return value if isinstance(value, TYPESTORE.types[spec]) else to_store_instance(value, spec)
+    (inner_type, inner_spec), _ = spec
+    if int(inner_type) != _NAME:
+        return value
+    cls = TYPESTORE.types[inner_spec]
+    return [v if isinstance(v, cls) else to_store_instance(v, inner_spec) for v in value]
+
+
+def _build(cls: type, name: str, values: dict[str, Any]) -> Any:
+    """A ``name`` message of class ``cls`` (either backend) from keyword values."""
     rosbags = _is_rosbags(cls)
     _, fields = TYPESTORE.fielddefs[name]
     known = {fname for fname, _ in fields}
     unknown = set(values) - known
     if unknown:
         raise TypeError(f"{name}: no field(s) {sorted(unknown)}; fields are {sorted(known)}")
+    declared = ROSIDL_DEFAULTS.get(name, {}) if rosbags else {}
+    foreign_possible = rosbags and rclpy_available()  # nested values may be rclpy messages
     kwargs: dict[str, Any] = {}
     for fname, (nodetype, spec) in fields:
         nodetype = int(nodetype)
         if fname not in values:
             if rosbags:
-                kwargs[fname] = _default(nodetype, spec)
+                kwargs[fname] = declared[fname] if fname in declared else _default(nodetype, spec)
             continue
         value = values[fname]
         if nodetype in (_ARRAY, _SEQUENCE):
@@ -105,8 +124,22 @@ def make(typename: str, **values: Any) -> Any:
                 value = _numeric(value, inner_spec[0], nodetype, rosbags)
                 if not rosbags and inner_spec[0] == "bool" and nodetype == _SEQUENCE:
                     value = [bool(v) for v in value]
+            elif foreign_possible:
+                value = _as_store(value, nodetype, spec)
+        elif nodetype == _NAME and foreign_possible:
+            value = _as_store(value, nodetype, spec)
         kwargs[fname] = value
     return cls(**kwargs)
+
+
+def make(typename: str, **values: Any) -> Any:
+    """Build a ``typename`` message from keyword arguments; omitted fields get rosidl's default values.
+
+    Numeric array fields may be given as any array-like: they are converted to what the backend's
+    class expects (numpy for rosbags and fixed-size rclpy arrays, ``array.array`` for rclpy sequences).
+    """
+    name = normalize_typename(typename)
+    return _build(_class(name), name, values)
 
 
 def as_numpy(value: Any, dtype: np.dtype | type) -> np.ndarray:
