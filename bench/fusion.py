@@ -4,7 +4,7 @@
 
 Prints the fast grid path's seconds and peak traced memory, then runs the straightforward per-voxel
 cKDTree radius query (``tactile_field`` at every occupied voxel centre) on the same input, prints the
-speed ratio, and checks that the two fields are identical. Goals (issue 4 §6): <= 5 s on 2 cores,
+speed ratio, and checks that the two fields are identical. Goals: <= 5 s on 2 cores,
 >= 20x the KD-tree version, <= 4 GB.
 
 The input imitates real presses: GelSight-sized patches (24 x 32 skin points, 18.6 x 14.3 mm on a

@@ -1,6 +1,6 @@
 # Copyright 2026 The tactile_field_ros Authors
 # SPDX-License-Identifier: Apache-2.0
-"""Benchmark the GelSight pressure estimators on held-out simulated presses (issue 4 §1).
+"""Benchmark the GelSight pressure estimators on held-out simulated presses.
 
 Calibrates the classical estimator from a simulated ball-press session, loads the shipped U-Net
 weights, and scores both on press campaigns over objects that neither calibration nor training

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Speed of a full one-object synthetic capture: 70 renders at 640x480 and 7,000 GelSight frames.
 
-Target (issue 3): <= 120 s on 2 cores for the whole capture. Printed per object kind: planning
+Target: <= 120 s on 2 cores for the whole capture. Printed per object kind: planning
 (press physics), renders, GelSight frames, the whole stream, and optionally writing it to MCAP
 through the local host. The reference, measured in the same run, is producing the same number of
 noisy images with numpy alone (one Gaussian draw per pixel, the least any simulator with sensor

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Capture recordings -> the training dataset (shards + JSON manifest), split by object.
 
-Each recording goes through #4's fusion (``nodes.fuse.fuse_recording``) for its ground-truth field on the
+Each recording goes through the capture fusion (``nodes.fuse.fuse_recording``) for its ground-truth field on the
 paper's grid over [-1, 1]^3. Its views are either the recording's own posed images (``views=None``: the
 camera sweep, poses from mocap) or ``views`` renders over the sphere of the paper's evaluation protocol
 (``synth.camera_sweep.evaluation_views``: the stand-in for the paper's NeRF renders, possible because a

@@ -9,7 +9,7 @@ dataset: ../../../data/dataset
 out_dir: ../../../runs/tiny_photometric_only
 mode: photometric_only
 epochs: 100             # an upper bound: the wall-clock budget ends the run (lr_schedule: time)
-max_minutes: 24.0       # within the issue's <= 30 min budget (what the session had left)
+max_minutes: 24.0       # with ours' 6 min: a 30 min training budget on 2 cores
 lr_schedule: time       # cosine over the 24 minutes, so it completes whatever the step rate
 batch_size: 4
 lr: 1.0e-3              # the paper's 5e-3 fine-tunes a pretrained LRM; from scratch: a lower peak + warm-up

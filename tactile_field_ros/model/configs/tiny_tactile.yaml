@@ -17,7 +17,7 @@ out_dir: ../../../runs/tiny_tactile
 init: ../../../runs/tiny_photometric_only/tiny_photometric_only
 mode: tactile
 epochs: 100             # an upper bound: the wall-clock budget ends the run (lr_schedule: time)
-max_minutes: 6.0        # + the 24 min of photometric pretraining: within the issue's <= 30 min
+max_minutes: 6.0        # + the 24 min of photometric pretraining: a 30 min budget
 lr_schedule: time       # cosine over the 6 minutes, so it completes whatever the step rate
 batch_size: 4
 lr: 1.0e-3              # the paper's 5e-3 is for its large model; the tiny decoder's raw x100 output is sensitive
