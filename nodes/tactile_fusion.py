@@ -4,13 +4,19 @@
 
 Streams are joined the way tf2 does it: mocap poses (fast) go into pose buffers and each contact
 frame (slow) waits until both buffers reach past its stamp, then takes poses interpolated there.
-A frame whose poses never become trustworthy (gap, lost tracking, too old) is dropped and counted.
+Frames may arrive in any order; each is judged against a bounded window, as tf2's message filters
+do, never against the newest frame stamp seen (one frame stamped in the future would then make
+every later frame look old): a frame older than the pose buffers hold is stale, one stamped more
+than ``max_future_s`` ahead of the newest pose is in the future; both are dropped and counted, and
+fusion goes on. A frame whose poses never become trustworthy (gap, lost tracking, not arrived
+within ``max_wait_s``) is dropped and counted too.
 The field (paper eq. 5, voxelized on the normalized cube) is published latched every
 ``field_every_n_frames`` frames and once more at shutdown.
 """
 
 from __future__ import annotations
 
+import bisect
 import collections
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -34,27 +40,32 @@ from tactile_field_ros.geometry import Pose
 from tactile_field_ros.types import PoseSample, TactileCloud, VoxelGrid
 from tactile_field_ros.validation import ValidationError
 
+#: Frames kept waiting for their poses at most (mocap down): the oldest is dropped past this.
+MAX_PENDING_FRAMES = 1000
+
 
 @dataclass(frozen=True)
 class FusionParams:
     """Parameters of tactile_fusion (see the fusion library for the meaning of r, K and eps)."""
 
-    radius: float = param(DEFAULT_RADIUS, "neighbourhood radius r of eq. 5, normalized-cube units", low=1e-4, high=1.0)
-    k: int = param(DEFAULT_K, "K: how many of the largest pressures within r are averaged", low=1, high=1024)
-    eps: float = param(DEFAULT_EPS, "value where the object is but no touch is near", low=0.0, high=1.0)
-    grid_size: int = param(100, "voxels per axis of the field", low=4, high=512)
-    margin: float = param(0.0, "extra border around the object's box before normalizing, metres", low=0.0, high=1.0)
+    radius: float = param(DEFAULT_RADIUS, "neighbourhood radius r of eq. 5, normalized-cube units", low=1e-4, high=1.0, live=True)
+    k: int = param(DEFAULT_K, "K: how many of the largest pressures within r are averaged", low=1, high=1024, live=True)
+    eps: float = param(DEFAULT_EPS, "value where the object is but no touch is near", low=0.0, high=1.0, live=True)
+    grid_size: int = param(100, "voxels per axis of the field", low=4, high=512, live=True)
+    margin: float = param(0.0, "extra border around the object's box before normalizing, metres", low=0.0, high=1.0, live=True)
     density_file: str = param("", "geometry density grid (.npz, see fusion.density); empty: given in code")
-    density_threshold: float = param(0.0, "sigma above which a point counts as inside the object", low=0.0, high=1e9)
+    density_threshold: float = param(0.0, "sigma above which a point counts as inside the object", low=0.0, high=1e9, live=True)
     max_pose_gap_s: float = param(0.05, "refuse a frame when its neighbouring poses are further apart", low=1e-4,
                                   high=10.0)
     clock_offset_ns: int = param(0, "mocap clock minus sensor clock, ns", low=-10**12, high=10**12)
-    max_wait_s: float = param(1.0, "drop a frame whose poses have not arrived within this time", low=0.0, high=60.0)
+    max_wait_s: float = param(1.0, "drop a frame whose poses have not arrived within this time", low=0.0, high=60.0, live=True)
+    max_future_s: float = param(1.0, "drop a frame stamped further than this ahead of the newest pose", low=0.0,
+                                high=60.0)
     use_object_pose: bool = param(True, "track the object with mocap (else the object frame is the world)")
-    skin_in_body: list = param([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    skin_in_body: list[float] = param([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
                                "gelsight_skin pose in the sensor's rigid body: x y z qx qy qz qw")
     field_every_n_frames: int = param(0, "publish the field every N fused frames (0: only at shutdown)", low=0,
-                                      high=10**9)
+                                      high=10**9, live=True)
     object_frame: str = param("object", "frame of the fused cloud and field")
 
 
@@ -82,13 +93,13 @@ class TactileFusionNode(Component):
         self.object_poses = PoseBuffer(buf)
         self.sigma = sigma if sigma is not None else (load_density_grid(p.density_file) if p.density_file else None)
         self.bbox = bbox
-        self._pending: collections.deque[TactileCloud] = collections.deque()
+        self._pending: list[TactileCloud] = []  # waiting for poses, sorted by stamp
         self._points: list[np.ndarray] = []
         self._pressures: list[np.ndarray] = []
         self.frames_fused = 0
         self.frames_dropped: collections.Counter[str] = collections.Counter()
         self.result: GroundTruthField | None = None
-        self._last_stamp = 0
+        self._newest_fused_stamp = 0
 
     # -- inputs ------------------------------------------------------------------------------
 
@@ -105,31 +116,44 @@ class TactileFusionNode(Component):
 
     def on_contacts(self, cloud: TactileCloud) -> None:
         """Queue one frame of contact points (sensor frame) until its poses are known."""
-        if cloud.stamp < self._last_stamp:
-            raise ValidationError(f"contact frame at {cloud.stamp} ns is older than the last one ({self._last_stamp})")
-        self._last_stamp = cloud.stamp
-        self._pending.append(cloud)
+        bisect.insort(self._pending, cloud, key=lambda frame: frame.stamp)
+        if len(self._pending) > MAX_PENDING_FRAMES:
+            self._drop(self._pending.pop(0), "no_pose_in_time", "no pose arrived while the queue filled up")
         self._resolve()
 
     # -- joining by time ---------------------------------------------------------------------
 
+    def _pose_buffers(self) -> list[PoseBuffer]:
+        return [self.sensor_poses, self.object_poses] if self.params.use_object_pose else [self.sensor_poses]
+
     def _resolve(self) -> None:
-        """Fuse every pending frame whose pose buffers now reach past its stamp."""
+        """Fuse, keep or drop each pending frame by where its stamp lies in the pose buffers' window."""
+        buffers = self._pose_buffers()
+        newest = [b.newest_stamp() for b in buffers]
+        if any(stamp is None for stamp in newest):
+            return  # no window yet: nothing can be judged
+        oldest = max(b.oldest_stamp() for b in buffers)
+        covered, reference = min(newest), max(newest)
+        future_ns = int(self.params.max_future_s * 1e9)
         wait_ns = int(self.params.max_wait_s * 1e9)
-        while self._pending:
-            frame = self._pending[0]
-            covered = [self.sensor_poses.newest_stamp()]
-            if self.params.use_object_pose:
-                covered.append(self.object_poses.newest_stamp())
-            newest = max((c for c in covered if c is not None), default=None)
-            if all(c is not None and c >= frame.stamp for c in covered):
-                self._pending.popleft()
+        waiting = []
+        for frame in self._pending:
+            if frame.stamp > reference + future_ns:
+                self._drop(frame, "future_stamp", f"more than {self.params.max_future_s} s ahead of the newest "
+                                                  f"pose ({reference} ns)")
+            elif frame.stamp < oldest:
+                self._drop(frame, "stale_stamp", f"older than the oldest buffered pose ({oldest} ns)")
+            elif frame.stamp <= covered:
                 self._fuse(frame)
-            elif newest is not None and newest - frame.stamp > wait_ns:
-                self._pending.popleft()
-                self.frames_dropped["no_pose_in_time"] += 1
+            elif reference - frame.stamp > wait_ns:
+                self._drop(frame, "no_pose_in_time", f"poses did not arrive within {self.params.max_wait_s} s")
             else:
-                return
+                waiting.append(frame)
+        self._pending = waiting
+
+    def _drop(self, frame: TactileCloud, reason: str, why: str) -> None:
+        self.frames_dropped[reason] += 1
+        self.log.warning("tactile_fusion: dropped the contact frame at %d ns (%s): %s", frame.stamp, reason, why)
 
     def _fuse(self, frame: TactileCloud) -> None:
         world_from_body = self.sensor_poses.at(frame.stamp)
@@ -142,6 +166,7 @@ class TactileFusionNode(Component):
         self._points.append(pts)
         self._pressures.append(frame.pressures)
         self.frames_fused += 1
+        self._newest_fused_stamp = max(self._newest_fused_stamp, frame.stamp)
         self.points.publish(TactileCloud(frame.stamp, self.params.object_frame, pts, frame.pressures))
         n = self.params.field_every_n_frames
         if n and self.frames_fused % n == 0:
@@ -152,8 +177,8 @@ class TactileFusionNode(Component):
     def cloud(self) -> TactileCloud:
         """Everything fused so far, in the object frame."""
         if not self._points:
-            return TactileCloud(self._last_stamp, self.params.object_frame, np.zeros((0, 3)), np.zeros(0))
-        return TactileCloud(self._last_stamp, self.params.object_frame, np.concatenate(self._points),
+            return TactileCloud(self._newest_fused_stamp, self.params.object_frame, np.zeros((0, 3)), np.zeros(0))
+        return TactileCloud(self._newest_fused_stamp, self.params.object_frame, np.concatenate(self._points),
                             np.concatenate(self._pressures))
 
     def compute_field(self) -> GroundTruthField:

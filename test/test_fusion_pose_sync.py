@@ -76,3 +76,11 @@ def test_bad_parameters_and_samples_are_refused():
         PoseBuffer().insert("not a pose")
     with pytest.raises(ValidationError, match="stamp"):
         PoseBuffer().at(1.5)
+
+
+def test_oldest_and_newest_stamps_bound_the_window_on_the_sensor_clock():
+    buf = PoseBuffer(clock_offset_ns=5 * MS, max_length=3)
+    assert buf.oldest_stamp() is None and buf.newest_stamp() is None
+    for t in (40, 10, 20, 30):
+        buf.insert(sample(t, 0.0, 0.0))
+    assert (buf.oldest_stamp(), buf.newest_stamp()) == (15 * MS, 35 * MS)

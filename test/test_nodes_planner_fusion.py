@@ -10,7 +10,7 @@ import pytest
 from msg_adapters import registry
 from nodes.local_host import LocalHost, RawMessage
 from nodes.planner import PlannerNode, PlannerParams
-from nodes.tactile_fusion import FusionParams, TactileFusionNode
+from nodes.tactile_fusion import MAX_PENDING_FRAMES, FusionParams, TactileFusionNode
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.planning.scenes import synthetic_field
 from tactile_field_ros.types import PlannedPath, PoseSample, TactileCloud, ValidationError
@@ -56,16 +56,72 @@ def test_fusion_joins_frames_with_interpolated_poses_and_waits_for_late_mocap() 
     assert len(cloud) == 1 and np.allclose(cloud.points[0], [0, 0, 1.5])
 
 
-def test_fusion_drops_frames_across_a_pose_gap_and_out_of_order_frames() -> None:
+def test_fusion_drops_frames_across_a_pose_gap() -> None:
     fusion = TactileFusionNode(FusionParams(use_object_pose=False, max_pose_gap_s=0.01))
     host = LocalHost([fusion])
     frame = TactileCloud(50_000_000, "gelsight_skin", np.zeros((1, 3)), np.array([0.5]))
-    old = TactileCloud(10, "gelsight_skin", np.zeros((1, 3)), np.array([0.5]))
     host.add_source([("mocap/gelsight/pose", 0, _sensor_pose(0, 0.0)),
                      ("gelsight/contact_points", 50_000_000, frame),
-                     ("gelsight/contact_points", 50_000_001, old),
                      ("mocap/gelsight/pose", 100_000_000, _sensor_pose(100_000_000, 0.0))])
+    host.run()
+    host.close()
+    assert fusion.frames_fused == 0 and dict(fusion.frames_dropped) == {"untrusted_pose": 1}
+
+
+MS = 1_000_000
+
+
+def _frame(stamp: int) -> TactileCloud:
+    return TactileCloud(stamp, "gelsight_skin", np.zeros((1, 3)), np.array([0.5]))
+
+
+def _pose_stream(start_ms: int, end_ms: int, step_ms: int = 10) -> list[tuple[str, int, PoseSample]]:
+    """Sensor poses whose z equals their time in seconds, so a fused point's z says which stamp it took."""
+    return [("mocap/gelsight/pose", t * MS, _sensor_pose(t * MS, t / 1000))
+            for t in range(start_ms, end_ms + 1, step_ms)]
+
+
+def _run_fusion(messages: list[tuple[str, int, object]], **params: object) -> tuple[TactileFusionNode, object]:
+    fusion = TactileFusionNode(FusionParams(use_object_pose=False, **params))
+    host = LocalHost([fusion])
+    host.add_source(sorted(messages, key=lambda m: m[1]))
     stats = host.run()
     host.close()
-    assert fusion.frames_fused == 0 and fusion.frames_dropped["untrusted_pose"] == 1
-    assert stats.dropped_total == 1  # the out-of-order frame, refused by the handler
+    return fusion, stats
+
+
+def test_one_frame_stamped_in_the_future_is_dropped_and_fusion_goes_on() -> None:
+    # 19 frames at 10 Hz, each delivered 20 ms after its stamp; the second one claims a stamp 10 s ahead.
+    stamps = [100 * MS * (k + 1) for k in range(19)]
+    claimed = [s + 10_000 * MS if k == 1 else s for k, s in enumerate(stamps)]
+    frames = [("gelsight/contact_points", s + 20 * MS, _frame(c)) for s, c in zip(stamps, claimed)]
+    fusion, stats = _run_fusion(_pose_stream(0, 2000) + frames)
+    assert fusion.frames_fused == 18
+    assert dict(fusion.frames_dropped) == {"future_stamp": 1}
+    assert stats.dropped_total == 0
+    expected = [s / 1e9 for k, s in enumerate(stamps) if k != 1]
+    np.testing.assert_allclose(fusion.cloud().points[:, 2], expected, atol=1e-6)
+
+
+def test_frames_out_of_order_within_the_window_are_fused_and_older_ones_are_stale() -> None:
+    frames = [("gelsight/contact_points", 60 * MS, _frame(55 * MS)),
+              ("gelsight/contact_points", 61 * MS, _frame(35 * MS)),  # older than the previous frame: still joined
+              ("gelsight/contact_points", 62 * MS, _frame(5 * MS))]  # before the first buffered pose
+    fusion, stats = _run_fusion(_pose_stream(20, 100) + frames, max_pose_gap_s=0.015)
+    assert fusion.frames_fused == 2 and dict(fusion.frames_dropped) == {"stale_stamp": 1}
+    np.testing.assert_allclose(fusion.cloud().points[:, 2], [0.055, 0.035], atol=1e-9)
+    assert fusion.cloud().stamp == 55 * MS and stats.dropped_total == 0
+
+
+def test_a_future_frame_that_arrives_before_any_pose_is_judged_once_poses_arrive() -> None:
+    frames = [("gelsight/contact_points", 0, _frame(5_000 * MS)), ("gelsight/contact_points", 1, _frame(50 * MS))]
+    fusion, _ = _run_fusion(_pose_stream(10, 100) + frames, max_future_s=0.5)
+    assert fusion.frames_fused == 1 and dict(fusion.frames_dropped) == {"future_stamp": 1}
+
+
+def test_frames_waiting_for_poses_are_bounded() -> None:
+    fusion = TactileFusionNode(FusionParams(use_object_pose=False))
+    for k in range(MAX_PENDING_FRAMES + 5):
+        fusion.on_contacts(_frame(k))
+    assert len(fusion._pending) == MAX_PENDING_FRAMES
+    assert fusion.frames_dropped == {"no_pose_in_time": 5} and fusion._pending[0].stamp == 5

@@ -59,6 +59,13 @@ class PoseBuffer:
         """
         return self._stamps[-1] - self.params.clock_offset_ns if self._stamps else None
 
+    def oldest_stamp(self) -> int | None:
+        """Stamp of the oldest buffered sample on the sensor clock, None when empty.
+
+        A frame stamped before it can never be given a pose any more: the consumer's window starts here.
+        """
+        return self._stamps[0] - self.params.clock_offset_ns if self._stamps else None
+
     def insert(self, sample: PoseSample) -> None:
         """Add a sample (any order; a sample with an already buffered stamp replaces it)."""
         if not isinstance(sample, PoseSample):
