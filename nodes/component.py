@@ -100,9 +100,14 @@ class Out(Port):
 
 
 def param(default: Any, description: str, *, low: float | None = None, high: float | None = None,
-          choices: tuple[Any, ...] | None = None) -> Any:
-    """Declare a parameter field: its description and range travel to ROS parameter descriptors."""
-    meta = {"description": description, "low": low, "high": high, "choices": choices}
+          choices: tuple[Any, ...] | None = None, live: bool = False) -> Any:
+    """Declare a parameter field: its description and range travel to ROS parameter descriptors.
+
+    ``live=True`` says the component reads the value each time it uses it (not once at start), so
+    ``ros2 param set`` may change it while the node runs; every other parameter is read-only under
+    ROS and needs a restart.
+    """
+    meta = {"description": description, "low": low, "high": high, "choices": choices, "live": live}
     if isinstance(default, list | dict):
         return dataclasses.field(default_factory=lambda: type(default)(default), metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
