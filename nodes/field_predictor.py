@@ -33,12 +33,12 @@ class PredictorParams:
 
     checkpoint: str = param("", "model checkpoint stem (<stem>.safetensors + <stem>.json); empty: the shipped one")
     device: str = param("cpu", "torch device: cpu, cuda or cuda:N")
-    grid_size: int = param(100, "voxels per axis of the predicted field", low=4, high=512)
+    grid_size: int = param(100, "voxels per axis of the predicted field", low=4, high=512, live=True)
     every_n_images: int = param(1, "predict on every Nth image (prediction takes about a second on CPU)",
-                                low=1, high=10**6)
-    object_bbox_min: list = param([], "object box min x y z (m) for view-aligned output; empty: network frame")
-    object_bbox_max: list = param([], "object box max x y z (m)")
-    object_frame: str = param("object", "frame of the view-aligned field")
+                                low=1, high=10**6, live=True)
+    object_bbox_min: list[float] = param([], "object box min x y z (m) for view-aligned output; empty: network frame")
+    object_bbox_max: list[float] = param([], "object box max x y z (m)")
+    object_frame: str = param("object", "frame of the view-aligned field", live=True)
 
 
 class FieldPredictorNode(Component):

@@ -35,8 +35,8 @@ class GelSightParams:
     rezero_frames: int = param(0, "use the first N frames as the no-contact reference (0: the calibration's)",
                                low=0, high=1000)
     contact_threshold: float = param(0.0, "publish skin points with s above this as contact points", low=0.0,
-                                     high=1.0)
-    frame_id: str = param(mini.SKIN_FRAME, "frame of the pressure map and contact points")
+                                     high=1.0, live=True)
+    frame_id: str = param(mini.SKIN_FRAME, "frame of the pressure map and contact points", live=True)
     rate_hz: float = param(mini.FRAME_RATE_HZ, "frame rate when reading the device", low=0.1, high=200.0)
 
 

@@ -42,11 +42,12 @@ class MocapRelayParams:
     data_port: int = param(1511, "NatNet data port", low=1, high=65535)
     use_multicast: bool = param(False, "join the multicast group instead of receiving unicast")
     multicast_address: str = param("239.255.42.99", "NatNet multicast group")
-    bodies: list = param(["1:camera", "2:gelsight", "3:object"], "rigid bodies to relay, as '<id>:<name>'")
+    bodies: list[str] = param(["1:camera", "2:gelsight", "3:object"], "rigid bodies to relay, as '<id>:<name>'")
     frame_id: str = param("world", "the mocap world frame")
     stamp_source: str = param("receive", "receive: host clock at arrival; natnet: the frame's own timestamp",
-                              choices=("receive", "natnet"))
-    clock_offset_ns: int = param(0, "added to NatNet timestamps (stamp_source: natnet)", low=-10**19, high=10**19)
+                              choices=("receive", "natnet"), live=True)
+    clock_offset_ns: int = param(0, "added to NatNet timestamps (stamp_source: natnet)", low=-10**19, high=10**19,
+                                 live=True)
     poll_period_s: float = param(0.002, "how often the socket is drained", low=1e-4, high=1.0)
 
 

@@ -24,14 +24,16 @@ from tactile_field_ros.validation import ValidationError
 class PlannerParams:
     """Parameters of the planner node."""
 
-    tau: float = param(0.09, "interaction threshold: states with S > tau are in collision", low=0.0, high=1.0)
-    start: list = param([-1.5, 0.0, 0.0], "start x y z in the field's frame")
-    goal: list = param([1.5, 0.0, 0.0], "goal x y z in the field's frame (a planner/goal message overrides)")
-    time_limit: float = param(1.0, "planning budget, seconds", low=0.01, high=600.0)
-    seed: int = param(0, "random seed of the planner", low=0, high=2**31 - 1)
-    mode: str = param("threshold", "threshold (the paper's RRT*) or cost_aware", choices=("threshold", "cost_aware"))
-    lam: float = param(3.0, "cost_aware: weight of the integrated field against length", low=0.0, high=1e6)
-    tau_max: float = param(0.3, "cost_aware: hard collision above this value", low=0.0, high=1.0)
+    tau: float = param(0.09, "interaction threshold: states with S > tau are in collision", low=0.0, high=1.0,
+                       live=True)
+    start: list[float] = param([-1.5, 0.0, 0.0], "start x y z in the field's frame")
+    goal: list[float] = param([1.5, 0.0, 0.0], "goal x y z in the field's frame (a planner/goal message overrides)")
+    time_limit: float = param(1.0, "planning budget, seconds", low=0.01, high=600.0, live=True)
+    seed: int = param(0, "random seed of the planner", low=0, high=2**31 - 1, live=True)
+    mode: str = param("threshold", "threshold (the paper's RRT*) or cost_aware", choices=("threshold", "cost_aware"),
+                      live=True)
+    lam: float = param(3.0, "cost_aware: weight of the integrated field against length", low=0.0, high=1e6, live=True)
+    tau_max: float = param(0.3, "cost_aware: hard collision above this value", low=0.0, high=1.0, live=True)
 
 
 class PlannerNode(Component):

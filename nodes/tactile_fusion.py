@@ -48,17 +48,21 @@ MAX_PENDING_FRAMES = 1000
 class FusionParams:
     """Parameters of tactile_fusion (see the fusion library for the meaning of r, K and eps)."""
 
-    radius: float = param(DEFAULT_RADIUS, "neighbourhood radius r of eq. 5, normalized-cube units", low=1e-4, high=1.0, live=True)
+    radius: float = param(DEFAULT_RADIUS, "neighbourhood radius r of eq. 5, normalized-cube units", low=1e-4, high=1.0,
+                          live=True)
     k: int = param(DEFAULT_K, "K: how many of the largest pressures within r are averaged", low=1, high=1024, live=True)
     eps: float = param(DEFAULT_EPS, "value where the object is but no touch is near", low=0.0, high=1.0, live=True)
     grid_size: int = param(100, "voxels per axis of the field", low=4, high=512, live=True)
-    margin: float = param(0.0, "extra border around the object's box before normalizing, metres", low=0.0, high=1.0, live=True)
+    margin: float = param(0.0, "extra border around the object's box before normalizing, metres", low=0.0, high=1.0,
+                          live=True)
     density_file: str = param("", "geometry density grid (.npz, see fusion.density); empty: given in code")
-    density_threshold: float = param(0.0, "sigma above which a point counts as inside the object", low=0.0, high=1e9, live=True)
+    density_threshold: float = param(0.0, "sigma above which a point counts as inside the object", low=0.0, high=1e9,
+                                     live=True)
     max_pose_gap_s: float = param(0.05, "refuse a frame when its neighbouring poses are further apart", low=1e-4,
                                   high=10.0)
     clock_offset_ns: int = param(0, "mocap clock minus sensor clock, ns", low=-10**12, high=10**12)
-    max_wait_s: float = param(1.0, "drop a frame whose poses have not arrived within this time", low=0.0, high=60.0, live=True)
+    max_wait_s: float = param(1.0, "drop a frame whose poses have not arrived within this time", low=0.0, high=60.0,
+                              live=True)
     max_future_s: float = param(1.0, "drop a frame stamped further than this ahead of the newest pose", low=0.0,
                                 high=60.0)
     use_object_pose: bool = param(True, "track the object with mocap (else the object frame is the world)")
