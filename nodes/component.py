@@ -21,8 +21,12 @@ Example::
 
 from __future__ import annotations
 
+import array
 import dataclasses
 import logging
+import math
+import reprlib
+import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -113,49 +117,176 @@ def param(default: Any, description: str, *, low: float | None = None, high: flo
     return dataclasses.field(default=default, metadata=meta)
 
 
+#: Field-metadata key of a float parameter that takes NaN or inf (e.g. inf for "no limit"). Without it a
+#: non-finite value is refused: NaN passes every range test (``nan < low`` is False).
+NONFINITE_OK = "nonfinite_ok"
+
+#: The containers a list parameter arrives in: YAML gives lists, rclpy gives tuples or ``array.array``.
+_SEQUENCES = (list, tuple, array.array)
+
+#: Integers beyond this do not convert to a float (float(10**309) raises OverflowError).
+_FLOAT_MAX_INT = int(sys.float_info.max)
+
+
+def takes_nonfinite(spec: Any) -> Any:
+    """Mark a ``param(...)`` field as one that takes NaN and inf, e.g. inf meaning "no limit".
+
+    Usage: ``limit_s: float = takes_nonfinite(param(math.inf, "give up after this long"))``.
+    """
+    return dataclasses.field(default=spec.default, default_factory=spec.default_factory,
+                             metadata={**spec.metadata, NONFINITE_OK: True})
+
+
+def _default_of(f: dataclasses.Field) -> Any:
+    """A field's default value (list and dict defaults come from their factory), None when it has none."""
+    if f.default is not dataclasses.MISSING:
+        return f.default
+    if f.default_factory is not dataclasses.MISSING:
+        return f.default_factory()
+    return None
+
+
+def _short_repr() -> reprlib.Repr:
+    shortened = reprlib.Repr()
+    shortened.maxstring = shortened.maxother = 60
+    shortened.maxlong = 40
+    return shortened
+
+
+_SHORT_REPR = _short_repr()
+
+
+def _show(value: Any) -> str:
+    """``repr`` cut to one short line: a message quotes untrusted values, which may be huge."""
+    return _SHORT_REPR.repr(value)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _scalar_problem(default: Any, value: Any, nonfinite_ok: bool) -> str | None:
+    """What is wrong with ``value`` for a scalar parameter whose default is ``default`` (None: nothing)."""
+    if isinstance(default, bool):
+        return None if isinstance(value, bool) else f"expected a bool, got {_show(value)}"
+    if isinstance(default, float):
+        if not _is_number(value):
+            return f"expected a number, got {_show(value)}"
+        if isinstance(value, int) and abs(value) > _FLOAT_MAX_INT:
+            return f"{_show(value)} is too large for a float"
+        if not nonfinite_ok and not math.isfinite(value):
+            return f"expected a finite number, got {_show(value)}"
+        return None
+    if isinstance(default, int):
+        is_int = isinstance(value, int) and not isinstance(value, bool)
+        return None if is_int else f"expected an integer, got {_show(value)}"
+    if isinstance(default, str):
+        return None if isinstance(value, str) else f"expected a string, got {_show(value)}"
+    return None
+
+
+def _list_problem(default: list | tuple, value: Any, nonfinite_ok: bool) -> str | None:
+    """What is wrong with a list parameter's value: ROS 2 arrays hold one scalar type (bool, int, double, string)."""
+    if not isinstance(value, _SEQUENCES):
+        return f"expected a list, got {_show(value)}"
+    if default:  # the default's elements fix the element type
+        for i, item in enumerate(value):
+            problem = _scalar_problem(default[0], item, nonfinite_ok)
+            if problem:
+                return f"element {i}: {problem}"
+        return None
+    kinds = {bool if isinstance(v, bool) else float if _is_number(v) else str if isinstance(v, str) else None
+             for v in value}
+    if None in kinds or len(kinds) > 1:
+        return f"expected a list of numbers, of strings or of bools, got {_show(value)}"
+    if float in kinds and not nonfinite_ok and any(isinstance(v, float) and not math.isfinite(v) for v in value):
+        return f"expected finite numbers, got {_show(value)}"
+    return None
+
+
+def _range_problem(value: Any, low: float | None, high: float | None) -> str | None:
+    items = value if isinstance(value, _SEQUENCES) else (value,)
+    for item in items:
+        if _is_number(item) and (low is not None and item < low or high is not None and item > high):
+            return f"{_show(item)} is outside [{low}, {high}]"
+    return None
+
+
+def field_problem(f: dataclasses.Field, value: Any) -> str | None:
+    """What is wrong with ``value`` for parameter field ``f`` (type, finiteness, range, choices), or None."""
+    default = _default_of(f)
+    nonfinite_ok = bool(f.metadata.get(NONFINITE_OK, False))
+    if isinstance(default, _SEQUENCES):
+        problem = _list_problem(default, value, nonfinite_ok)
+    elif isinstance(default, dict):
+        problem = None if isinstance(value, dict) and all(isinstance(k, str) for k in value) else (
+            f"expected a mapping with string keys, got {_show(value)}")
+    else:
+        problem = _scalar_problem(default, value, nonfinite_ok)
+    if problem:
+        return problem
+    problem = _range_problem(value, f.metadata.get("low"), f.metadata.get("high"))
+    if problem:
+        return problem
+    choices = f.metadata.get("choices")
+    if choices is not None and value not in choices:
+        return f"{_show(value)} is not one of {list(choices)}"
+    return None
+
+
 def validate_params(params: Any) -> None:
-    """Check each field against its declared type, range and choices; name the offending parameter."""
-    cls_name = type(params).__name__
+    """Check each field against its declared type, finiteness, range and choices; name the offending parameter."""
     for f in dataclasses.fields(params):
-        value = getattr(params, f.name)
-        default = f.default if f.default is not dataclasses.MISSING else None
-        if isinstance(default, bool) and not isinstance(value, bool):
-            raise ValidationError(f"parameter {f.name!r} of {cls_name}: expected a bool, got {value!r}")
-        if isinstance(default, float) and (isinstance(value, bool) or not isinstance(value, int | float)):
-            raise ValidationError(f"parameter {f.name!r} of {cls_name}: expected a number, got {value!r}")
-        if isinstance(default, int) and not isinstance(default, bool) and (
-            isinstance(value, bool) or not isinstance(value, int)
-        ):
-            raise ValidationError(f"parameter {f.name!r} of {cls_name}: expected an integer, got {value!r}")
-        if isinstance(default, str) and not isinstance(value, str):
-            raise ValidationError(f"parameter {f.name!r} of {cls_name}: expected a string, got {value!r}")
-        low, high, choices = f.metadata.get("low"), f.metadata.get("high"), f.metadata.get("choices")
-        if low is not None and value < low or high is not None and value > high:
-            raise ValidationError(
-                f"parameter {f.name!r} of {cls_name}: {value!r} is outside [{low}, {high}]"
-            )
-        if choices is not None and value not in choices:
-            raise ValidationError(f"parameter {f.name!r} of {cls_name}: {value!r} is not one of {list(choices)}")
+        problem = field_problem(f, getattr(params, f.name))
+        if problem:
+            raise ValidationError(f"parameter {f.name!r} of {type(params).__name__}: {problem}")
+
+
+def _as_declared(default: Any, value: Any) -> Any:
+    """Widen what a parameter file writes to the declared type: ``1`` for ``1.0``, a list for a tuple.
+
+    An integer too large for a float stays an integer so that validation names it, not ``float()``.
+    """
+    def widen(item: Any) -> Any:
+        if isinstance(item, int) and not isinstance(item, bool) and abs(item) <= _FLOAT_MAX_INT:
+            return float(item)
+        return item
+
+    if isinstance(default, float):
+        return widen(value)
+    if isinstance(default, _SEQUENCES) and isinstance(value, _SEQUENCES):
+        items = [widen(v) for v in value] if default and isinstance(default[0], float) else list(value)
+        return tuple(items) if isinstance(default, tuple) else items
+    return value
 
 
 def params_from_mapping(params_cls: type, values: Mapping[str, Any] | None) -> Any:
     """Build and validate a parameter dataclass from a mapping (e.g. a YAML ``ros__parameters`` block).
 
     Integers are accepted for float parameters (YAML writes ``1`` for ``1.0``); unknown keys are
-    refused so a typo in a parameter file does not silently keep the default.
+    refused so a typo in a parameter file does not silently keep the default. The mapping comes from
+    a file, so its shape is checked too: a list instead of a mapping, or a non-string name, is a
+    :class:`ValidationError` naming it, never a TypeError.
     """
-    values = dict(values or {})
+    cls_name = params_cls.__name__
+    if values is None:
+        values = {}
+    if not isinstance(values, Mapping):
+        raise ValidationError(f"{cls_name}: parameters must be a mapping of names to values, "
+                              f"got {type(values).__name__}")
+    bad_names = [k for k in values if not isinstance(k, str)]
+    if bad_names:
+        raise ValidationError(f"{cls_name}: parameter names must be strings, got {_show(bad_names[0])}")
     known = {f.name: f for f in dataclasses.fields(params_cls)}
     unknown = sorted(set(values) - set(known))
     if unknown:
-        raise ValidationError(f"{params_cls.__name__}: unknown parameter(s) {unknown}; known: {sorted(known)}")
-    for key, value in list(values.items()):
-        default = known[key].default
-        if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
-            values[key] = float(value)
-        if isinstance(default, tuple) and isinstance(value, list):
-            values[key] = tuple(value)
-    instance = params_cls(**values)
+        raise ValidationError(f"{cls_name}: unknown parameter(s) {unknown}; known: {sorted(known)}")
+    converted = {key: _as_declared(_default_of(known[key]), value) for key, value in values.items()}
+    for key, value in converted.items():
+        problem = field_problem(known[key], value)
+        if problem:
+            raise ValidationError(f"parameter {key!r} of {cls_name}: {problem}")
+    instance = params_cls(**converted)
     validate_params(instance)
     return instance
 

@@ -40,41 +40,78 @@ def component_class(name: str) -> type[Component]:
 
 
 def load_parameter_file(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
-    """Read a ROS 2 parameter YAML into {node name: parameters}, with ``/**`` merged into each node."""
+    """Read a ROS 2 parameter YAML into {node name: parameters}, with ``/**`` merged into each node.
+
+    The file is untrusted: its structure (a mapping of node names to ``ros__parameters`` mappings of
+    parameter names) is checked here, so a wrong shape is one error naming the file and the key.
+    """
     path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(f"parameter file is a directory: {path}")
     if not path.is_file():
         raise FileNotFoundError(f"parameter file not found: {path}")
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except UnicodeDecodeError as exc:
+        raise ValidationError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from exc
     except yaml.YAMLError as exc:
-        raise ValidationError(f"{path}: not valid YAML: {exc}") from exc
+        raise ValidationError(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from exc
     if not isinstance(data, dict):
         raise ValidationError(f"{path}: expected a mapping of node names, got {type(data).__name__}")
-    shared = (data.get("/**") or {}).get("ros__parameters", {}) or {}
+    shared = _node_parameters(path, "/**", data["/**"]) if "/**" in data else {}
     nodes: dict[str, dict[str, Any]] = {}
     for name, block in data.items():
         if name == "/**":
             continue
-        if not isinstance(block, dict) or "ros__parameters" not in block:
-            raise ValidationError(f"{path}: node {name!r} has no 'ros__parameters' block")
-        nodes[name.lstrip("/")] = {**shared, **(block["ros__parameters"] or {})}
+        if not isinstance(name, str) or not name.strip("/"):
+            raise ValidationError(f"{path}: node names must be non-empty strings, got {name!r}")
+        node = name.lstrip("/")
+        if node in nodes:
+            raise ValidationError(f"{path}: node {node!r} is given twice")
+        nodes[node] = {**shared, **_node_parameters(path, name, block)}
     return nodes
+
+
+def _node_parameters(path: Path, name: str, block: Any) -> dict[str, Any]:
+    """The ``ros__parameters`` mapping of one node's block, its shape checked."""
+    if not isinstance(block, dict) or "ros__parameters" not in block:
+        raise ValidationError(f"{path}: node {name!r} has no 'ros__parameters' block")
+    values = block["ros__parameters"]
+    if values is None:
+        return {}
+    if not isinstance(values, dict):
+        raise ValidationError(f"{path}: node {name!r}: 'ros__parameters' must be a mapping of parameter names, "
+                              f"got {type(values).__name__}")
+    bad = [k for k in values if not isinstance(k, str)]
+    if bad:
+        raise ValidationError(f"{path}: node {name!r}: parameter names must be strings, got {bad[0]!r}")
+    return values
 
 
 def build_components(path: str | os.PathLike[str], overrides: dict[str, dict[str, Any]] | None = None,
                      only: list[str] | None = None) -> list[Component]:
-    """Components for every node of a parameter file (or the ``only`` subset), parameters validated."""
+    """Components for every node of a parameter file (or the ``only`` subset), parameters validated.
+
+    A graph without nodes is refused: it would run, publish nothing and look like success.
+    """
     nodes = load_parameter_file(path)
     for name, extra in (overrides or {}).items():
         nodes.setdefault(name, {}).update(extra)
+    if only is not None:
+        missing = [name for name in only if name not in nodes]
+        if missing:
+            raise ValidationError(f"{path}: no node(s) {missing} in the file; it has {sorted(nodes) or 'none'}")
+    selected = [name for name in nodes if only is None or name in only]
+    if not selected:
+        raise ValidationError(f"{path}: selects no node; give at least one of {sorted(COMPONENTS)}")
     comps = []
-    for name, values in nodes.items():
-        if only is not None and name not in only:
-            continue
-        cls = component_class(name)
+    for name in selected:
         try:
-            params = params_from_mapping(cls.Params, values)
+            cls = component_class(name)
+        except ValidationError as exc:
+            raise ValidationError(f"{path}: {exc}") from exc
+        try:
+            comps.append(cls(params_from_mapping(cls.Params, nodes[name])))
         except ValidationError as exc:
             raise ValidationError(f"{path}: node {name!r}: {exc}") from exc
-        comps.append(cls(params))
     return comps

@@ -21,6 +21,10 @@ from nodes.graph import build_components
 from nodes.local_host import HostStats, LocalHost
 from nodes.recorder import RecorderSink
 from nodes.replay import replay_source
+from tactile_field_ros.validation import ValidationError
+
+#: The longest run: stamps are int64 nanoseconds (ROS 2 time), about 292 years.
+MAX_DURATION_NS = 2**63 - 1
 
 
 @dataclass
@@ -51,6 +55,10 @@ def run_graph(
     ``duration_ns`` bounds the run on the simulated clock, counted from the first recorded message
     (or from 0 without recordings); without it the run ends when the recordings do.
     """
+    if duration_ns is not None and (isinstance(duration_ns, bool) or not isinstance(duration_ns, int)
+                                    or not 0 < duration_ns <= MAX_DURATION_NS):
+        raise ValidationError(f"duration_ns: expected an integer in (0, {MAX_DURATION_NS}] or None, "
+                              f"got {duration_ns!r}")
     recs = [open_recording(p) for p in recordings]
     comps = components if components is not None else build_components(params_file, overrides, only)
     host = LocalHost(comps)

@@ -5,9 +5,10 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 from nodes.cli._graph_cli import add_graph_options, print_graph_run, selected_nodes
-from nodes.graph_runner import run_graph
+from nodes.graph_runner import MAX_DURATION_NS, run_graph
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,15 +19,30 @@ def register(sub: argparse._SubParsersAction) -> None:
                                    "synthetic world) on a simulated clock for --duration seconds.")
     p.add_argument("params", help="ROS 2 parameter YAML (e.g. params/synthetic_inference.yaml)")
     p.add_argument("--recording", action="append", default=[], help="MCAP recording to replay into the graph")
-    p.add_argument("--duration", type=float, default=2.0, help="simulated seconds to run timers for (default 2)")
+    p.add_argument("--duration", type=float, default=2.0,
+                   help="simulated seconds to run timers for (default 2); 'inf': until the recordings end")
     add_graph_options(p, "record everything published to this MCAP file")
     p.set_defaults(func=run)
 
 
+def duration_ns(seconds: float, recordings: list[str]) -> int | None:
+    """``--duration`` in nanoseconds; None (inf) runs until the recordings end, which needs recordings.
+
+    Refused: NaN, zero or less, and finite spans past the int64 nanosecond clock (about 292 years).
+    """
+    if math.isinf(seconds) and seconds > 0:
+        if not recordings:
+            raise ValueError("--duration inf runs until the recordings end: give --recording, or a finite duration")
+        return None
+    if not seconds > 0 or seconds * 1e9 > MAX_DURATION_NS:
+        raise ValueError(f"--duration: must be a number of seconds in (0, {MAX_DURATION_NS / 1e9:.4g}] "
+                         f"or inf, got {seconds}")
+    return int(seconds * 1e9)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the graph and print what it did."""
-    if args.duration <= 0:
-        raise ValueError(f"--duration: must be > 0 seconds, got {args.duration}")
     result = run_graph(args.params, args.recording, record=args.record, only=selected_nodes(args),
-                       duration_ns=int(args.duration * 1e9), progress=not args.quiet, overwrite=args.force)
+                       duration_ns=duration_ns(args.duration, args.recording), progress=not args.quiet,
+                       overwrite=args.force)
     return print_graph_run(result)
