@@ -5,6 +5,11 @@
 Why: ``ros2 bag play`` re-offers the recorded QoS; a sensor stream recorded as best
 effort must not be replayed as reliable (a best-effort subscriber can read a reliable
 publisher, not the reverse), and latched topics need transient_local to reach late joiners.
+
+rosbag2 keeps the same profiles in two places: the MCAP channel's ``offered_qos_profiles``
+metadata holds the list as YAML *text*; the ``rosbag2`` metadata record (and metadata.yaml)
+holds it as a YAML *sequence* (version 9; the quoted text form was version 8's and makes
+rosbag2's v9 parser fail with "bad conversion").
 """
 
 from __future__ import annotations
@@ -21,6 +26,9 @@ _BASE: dict[str, Any] = {
     "deadline": dict(INFINITE), "lifespan": dict(INFINITE), "liveliness": "automatic",
     "liveliness_lease_duration": dict(INFINITE), "avoid_ros_namespace_conventions": False,
 }
+
+#: The keys of one profile, in the order rosbag2 (rmw_qos_profile_t) writes them.
+QOS_KEYS: tuple[str, ...] = tuple(_BASE)
 
 PRESETS: dict[str, dict[str, Any]] = {
     # rmw_qos_profile_sensor_data: KEEP_LAST 5, BEST_EFFORT, VOLATILE.
@@ -58,5 +66,25 @@ def resolve_qos(qos: str | dict[str, Any]) -> dict[str, Any]:
 
 
 def dump_qos_profiles(profiles: list[dict[str, Any]]) -> str:
-    """YAML list text for the ``offered_qos_profiles`` channel metadata key."""
+    """YAML list text for the ``offered_qos_profiles`` channel metadata key (rosbag2's exact layout)."""
     return yaml.safe_dump(profiles, sort_keys=False, default_flow_style=False).strip()
+
+
+def parse_qos_profiles(text: str) -> list[dict[str, Any]]:
+    """The profiles held by an ``offered_qos_profiles`` channel text; ``""`` is no profile.
+
+    Both forms rosbag2 has written are accepted as they are (policy names since version 9,
+    enum integers before): rosbag2's own parser tells them apart per profile. The text comes
+    from files, so anything but a list of mappings is refused with a ValueError naming it.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"offered_qos_profiles: expected str, got {type(text).__name__}")
+    if not text.strip():
+        return []
+    try:
+        profiles = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ValueError(f"offered_qos_profiles: not valid YAML ({exc.__class__.__name__})") from None
+    if not isinstance(profiles, list) or not all(isinstance(p, dict) for p in profiles):
+        raise ValueError(f"offered_qos_profiles: expected a YAML list of profiles, got {type(profiles).__name__}")
+    return profiles

@@ -1,0 +1,154 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""What the rosbag2 and cross-host tests share.
+
+A bag written by the real ``ros2 bag record``, the ``ros2 bag info`` / ``tactile-field info``
+figures side by side, and the files a replay graph needs.
+
+Run as a script (``python rosbag2_support.py publish``) it is a small rclpy publisher of one topic per
+port QoS class of the package, offering exactly the profiles the rclpy host gives those classes, so
+what rosbag2 records from it is what it records from our nodes.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+if str(REPO_ROOT) not in sys.path:
+    sys.path.insert(0, str(REPO_ROOT))
+
+#: (topic, type, the package's QoS class) of the reference publisher: one topic per class.
+REFERENCE_TOPICS: tuple[tuple[str, str, str], ...] = (
+    ("/gelsight/image_raw", "sensor_msgs/msg/Image", "sensor"),
+    ("/mocap/gelsight/pose", "geometry_msgs/msg/PoseStamped", "reliable"),
+    ("/tactile/field", "sensor_msgs/msg/PointCloud2", "latched"),
+)
+#: custom_data given to ``ros2 bag record --custom-data`` and to our recorder: a number-like, an
+#: empty and a JSON value, the kinds our capture metadata holds.
+REFERENCE_CUSTOM_DATA = {"seed": "3", "empty": "", "parts": '{"a": [1, 2]}'}
+PUBLISH_RATE_HZ = 20.0
+#: How long to wait for DDS discovery and process start on a loaded machine (seconds).
+START_TIMEOUT_S = 60.0
+
+
+def _publish_forever() -> None:  # pragma: no cover - runs in its own process
+    """Publish one message per reference topic at PUBLISH_RATE_HZ until SIGINT."""
+    import rclpy
+    from geometry_msgs.msg import PoseStamped
+    from rclpy.executors import ExternalShutdownException
+    from sensor_msgs.msg import Image, PointCloud2
+
+    from nodes.rclpy_host import qos_profile
+
+    classes = {"sensor_msgs/msg/Image": Image, "geometry_msgs/msg/PoseStamped": PoseStamped,
+               "sensor_msgs/msg/PointCloud2": PointCloud2}
+    rclpy.init()
+    node = rclpy.create_node("rosbag2_reference_publisher")
+    pubs = [(node.create_publisher(classes[t], name, qos_profile(q)), classes[t]) for name, t, q in REFERENCE_TOPICS]
+
+    def tick() -> None:
+        for pub, cls in pubs:
+            msg = cls()
+            msg.header.stamp = node.get_clock().now().to_msg()
+            msg.header.frame_id = "object"
+            pub.publish(msg)
+
+    node.create_timer(1.0 / PUBLISH_RATE_HZ, tick)
+    print("publishing", flush=True)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+
+
+def record_reference_bag(out: Path, env: dict[str, str], record_s: float = 2.0) -> Path:
+    """A bag directory ``ros2 bag record -s mcap`` wrote from the reference publisher; returns its .mcap."""
+    from ros2_support import RosProcess
+
+    bag_dir = out / "reference"
+    custom = [f"{k}={v}" for k, v in REFERENCE_CUSTOM_DATA.items()]
+    with RosProcess([sys.executable, __file__, "publish"], env, log_path=out / "publisher.log") as pub:
+        assert pub.wait_for_output("publishing", START_TIMEOUT_S), pub.output_so_far()
+        cmd = ["ros2", "bag", "record", "-s", "mcap", "-o", str(bag_dir), "--custom-data", *custom, "--",
+               *(t for t, _, _ in REFERENCE_TOPICS)]
+        with RosProcess(cmd, env, log_path=out / "record.log") as rec:
+            assert rec.wait_for_output("All requested topics are subscribed", START_TIMEOUT_S), rec.output_so_far()
+            time.sleep(record_s)
+            done = rec.stop()
+        assert done.returncode == 0, done.output
+    files = sorted(bag_dir.glob("*.mcap"))
+    assert len(files) == 1 and (bag_dir / "metadata.yaml").is_file(), list(bag_dir.iterdir())
+    return files[0]
+
+
+@dataclass
+class InfoFigures:
+    """What both ``info`` tools print that must agree: topics with type and count, messages, duration."""
+
+    topics: dict[str, tuple[str, int]]
+    message_count: int
+    duration: str
+
+
+_TOPIC_LINE = re.compile(r"Topic: (\S+) \| Type: (\S+) \| Count: (\d+) \|")
+
+
+def info_figures(text: str) -> InfoFigures:
+    """Parse the text of ``ros2 bag info`` or ``tactile-field info`` (the same layout)."""
+    topics = {m[1]: (m[2], int(m[3])) for m in _TOPIC_LINE.finditer(text)}
+    messages = re.search(r"^Messages:\s+(\d+)", text, re.M)
+    duration = re.search(r"^Duration:\s+(\S+)", text, re.M)
+    assert messages and duration, text
+    return InfoFigures(topics, int(messages[1]), duration[1])
+
+
+def small_capture(out: Path, kind: str = "heavy", seed: int = 3, gelsight_frames: int = 40) -> Path:
+    """A short synthetic capture recording (one object, few views and presses, tiny images)."""
+    from nodes.capture import record_stream
+    from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
+    from tactile_field_ros.synth.objects import make_object
+
+    obj = make_object(kind, seed)
+    cfg = CaptureConfig(seed=seed, views=2, gelsight_frames=gelsight_frames, image_width=64, image_height=48)
+    plan = plan_capture(obj, cfg)
+    path = out / f"{obj.name}.mcap"
+    record_stream(capture_events(plan), path, plan.metadata(), overwrite=True)
+    return path
+
+
+def replay_files(out: Path, capture: Path, grid_size: int = 24) -> tuple[Path, Path]:
+    """The two files a replay graph needs: a GelSight calibration and the object's density grid (.npz).
+
+    The calibration comes from ball presses, as ``tactile-field calibrate-gelsight`` makes it.
+    """
+    import contextlib
+    import io
+
+    from nodes.cli import main as cli
+    from nodes.fuse import recording_metadata, synthetic_density
+    from tactile_field_ros.fusion.density import DensityGrid, save_density_grid
+
+    calibration = out / "gelsight_calibration.safetensors"
+    with contextlib.redirect_stdout(io.StringIO()):
+        status = cli(["calibrate-gelsight", "--synthetic-ball", str(out / "ball.mcap"), "--out", str(calibration),
+                      "--presses", "12", "--overwrite"])
+    assert status == 0
+    meta = recording_metadata(capture)
+    sigma, (lo, hi) = synthetic_density(meta, grid_size)
+    n = 2 * grid_size
+    axes = [lo[i] + (np.arange(n) + 0.5) * (hi[i] - lo[i]) / n for i in range(3)]
+    centres = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    density = save_density_grid(out / "object_density.npz",
+                                DensityGrid(sigma(centres).reshape(n, n, n), np.asarray(lo), np.asarray(hi)))
+    return calibration, density
+
+
+if __name__ == "__main__" and sys.argv[1:] == ["publish"]:
+    _publish_forever()
