@@ -18,7 +18,8 @@ import pytest
 from mcap.opcode import Opcode
 
 from msg_adapters.recording import McapRecording, RecordingError
-from msg_adapters.recording.lexer import LexResult, chunk_data, lex_chunk, lex_file
+from msg_adapters.recording.chunks import chunk_data
+from msg_adapters.recording.lexer import LexResult, lex_chunk, lex_file
 
 
 def _cases():
@@ -92,9 +93,9 @@ def test_indexed_view_messages_sorted_stably(conformance_root, case):
 def test_truncated_files_read_complete_records_and_stop_cleanly(conformance_root, tmp_path):
     src = conformance_root / "TenMessages" / "TenMessages-ch-chx-mx-st-sum.mcap"
     data = src.read_bytes()
-    full = len(list(McapRecording(src).messages()))
-    assert full == 10
-    seen = set()
+    stored = [r for r in streamed_view(src) if r["type"] == "Message"]  # file order
+    assert len(stored) == 10
+    counts = []
     for cut in range(9, len(data), 7):
         p = tmp_path / f"cut{cut}.mcap"
         p.write_bytes(data[:cut])
@@ -103,12 +104,13 @@ def test_truncated_files_read_complete_records_and_stop_cleanly(conformance_root
         except RecordingError as exc:
             assert cut < 8 + 9 + 8 and "no MCAP header" in str(exc)  # cut inside the Header record
             continue
-        n = len(list(rec.messages()))
-        assert n in (0, 10)  # one chunk: all or nothing
+        got = [_record_json(m) for _, _, m in rec.message_records()]
+        # the cut-off chunk gives up its complete messages: the first n stored, in log-time order
+        assert got == sorted(stored[:len(got)], key=lambda r: int(dict(r["fields"])["log_time"]))
         if cut < len(data) - 8:
             assert not rec.complete and rec.problems()
-        seen.add(n)
-    assert seen == {0, 10}
+        counts.append(len(got))
+    assert counts == sorted(counts) and set(counts) == set(range(11))  # one more message per complete record
 
 
 def test_bad_magic_is_a_clear_error(tmp_path):

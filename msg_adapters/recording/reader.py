@@ -13,6 +13,7 @@ ordered by (log_time, file index, storage order), as rosbag2's sequential reader
 from __future__ import annotations
 
 import heapq
+import logging
 import os
 import re
 from bisect import bisect_left
@@ -20,15 +21,18 @@ from collections import OrderedDict
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, BinaryIO, NamedTuple
 
 from mcap.opcode import Opcode
 from mcap.records import Channel, Chunk, Header, Message, Metadata, Schema
 
 from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, parse_bag_metadata
+from .chunks import chunk_data, salvage_cut_chunk
 from .errors import RecordingError, UnsupportedEncodingError, UnsupportedSchemaError
-from .lexer import LexResult, chunk_data, index_chunk, lex_file, message_at, parse_body
+from .lexer import RECORD_HEAD, LexResult, index_chunk, lex_file, message_at, parse_body, read_record_at
 from .schemas import decoder_for
+
+_log = logging.getLogger(__name__)
 
 
 class RecordedMessage(NamedTuple):
@@ -73,12 +77,15 @@ class FileIndex:
     channels: dict[int, Channel] = field(default_factory=dict)
     metadata: list[Metadata] = field(default_factory=list)
     chunk_offsets: list[int] = field(default_factory=list)
+    chunk_lengths: list[int] = field(default_factory=list)  # record body lengths as the walk read them
     # (log_time, chunk number or -1, offset (in chunk or file), channel id), in storage order
     entries: list[tuple[int, int, int, int]] = field(default_factory=list)
     payload_bytes: dict[int, int] = field(default_factory=dict)  # channel id -> sum of its messages' data sizes
     attachment_count: int = 0
     lex: LexResult = field(default_factory=LexResult)
     damaged_chunks: list[str] = field(default_factory=list)
+    cut_chunk: int | None = None  # number of the chunk salvaged from a cut-off tail, if any
+    cut_chunk_note: str = ""
 
     @property
     def complete(self) -> bool:
@@ -87,11 +94,16 @@ class FileIndex:
 
 
 def index_file(path: Path) -> FileIndex:
-    """Walk one file; tolerate a cut-off tail and corrupt chunks (reported, skipped)."""
+    """Walk one file; tolerate a cut-off tail and corrupt chunks (reported, skipped).
+
+    A chunk cut off by the end of the file gives up the complete messages it holds.
+    """
     idx = FileIndex(path=path)
     with path.open("rb") as f:
         for lexed in lex_file(f, idx.lex, path=path):
-            _take(idx, lexed.opcode, lexed.record, -1, lexed.offset)
+            _take(idx, lexed.opcode, lexed.record, -1, lexed.offset, lexed.length)
+        if idx.lex.cut_opcode == Opcode.CHUNK and idx.header is not None:
+            _take_cut_chunk(idx, f)
     if idx.header is None:
         raise RecordingError(f"{path}: no MCAP header record")
     # storage order is the order of the walk; the sort is stable
@@ -99,7 +111,7 @@ def index_file(path: Path) -> FileIndex:
     return idx
 
 
-def _take(idx: FileIndex, opcode: int, record: Any, chunk_no: int, offset: int) -> None:
+def _take(idx: FileIndex, opcode: int, record: Any, chunk_no: int, offset: int, length: int = 0) -> None:
     if opcode == Opcode.MESSAGE:
         if isinstance(record, Message):
             channel, log_time, size = record.channel_id, record.log_time, len(record.data)
@@ -111,23 +123,46 @@ def _take(idx: FileIndex, opcode: int, record: Any, chunk_no: int, offset: int) 
         idx.schemas.setdefault(record.id, record)
     elif isinstance(record, Channel):
         idx.channels.setdefault(record.id, record)
-    elif isinstance(record, Chunk):
-        number = len(idx.chunk_offsets)
+    elif isinstance(record, Chunk) and chunk_no < 0:  # (a chunk inside a chunk is not MCAP: ignored)
         try:
             data = chunk_data(record)
             inner = list(index_chunk(data))
         except RecordingError as exc:
-            idx.damaged_chunks.append(f"chunk at offset {offset}: {exc}")
+            idx.damaged_chunks.append(f"chunk at offset {offset} skipped: {exc}")
             return
-        idx.chunk_offsets.append(offset)
-        for op, inner_offset, rec in inner:
-            _take(idx, op, rec, number, inner_offset)
+        _take_chunk_records(idx, offset, length, inner)
     elif isinstance(record, Header):
         idx.header = idx.header or record
     elif isinstance(record, Metadata):
         idx.metadata.append(record)
     elif opcode == Opcode.ATTACHMENT:
         idx.attachment_count += 1
+
+
+def _take_chunk_records(idx: FileIndex, offset: int, length: int, inner: list) -> None:
+    number = len(idx.chunk_offsets)
+    idx.chunk_offsets.append(offset)
+    idx.chunk_lengths.append(length)
+    for op, inner_offset, rec in inner:
+        _take(idx, op, rec, number, inner_offset)
+
+
+def _take_cut_chunk(idx: FileIndex, f: BinaryIO) -> None:
+    offset = idx.lex.cut_offset
+    assert offset is not None
+    f.seek(offset + RECORD_HEAD.size)
+    body = f.read()
+    try:
+        _, records = salvage_cut_chunk(body)
+        inner = list(index_chunk(records))
+    except RecordingError as exc:
+        idx.cut_chunk_note = f"cut-off chunk at offset {offset}: nothing kept ({exc})"
+        return
+    idx.cut_chunk = len(idx.chunk_offsets)
+    _take_chunk_records(idx, offset, len(body), inner)
+    kept = sum(1 for op, _, _ in inner if op == Opcode.MESSAGE)
+    idx.cut_chunk_note = (f"cut-off chunk at offset {offset}: kept its {kept} complete messages "
+                          f"(not CRC-checked: the CRC covers the whole chunk)")
 
 
 def bag_files(path: str | os.PathLike[str]) -> list[Path]:
@@ -142,8 +177,7 @@ def bag_files(path: str | os.PathLike[str]) -> list[Path]:
         raise FileNotFoundError(f"path: {p} is neither an MCAP file nor a bag directory")
     meta = p / "metadata.yaml"
     if meta.is_file():
-        info = parse_bag_metadata(meta.read_text())
-        rel = [p / r for r in info.get("relative_file_paths", []) if r.endswith(".mcap")]
+        rel = [p / r for r in _relative_file_paths(meta) if r.endswith(".mcap")]
         if rel and all(r.is_file() for r in rel):
             return rel
     files = sorted(p.glob("*.mcap"), key=lambda q: [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", q.name)])
@@ -152,16 +186,36 @@ def bag_files(path: str | os.PathLike[str]) -> list[Path]:
     return files
 
 
+def _relative_file_paths(meta: Path) -> list[str]:
+    """``relative_file_paths`` of a bag's ``metadata.yaml``; RecordingError naming the file when malformed."""
+    try:
+        info = parse_bag_metadata(meta.read_text(encoding="utf-8"))
+    except ValueError as exc:  # bad YAML, not a mapping, not UTF-8
+        raise RecordingError(f"{meta}: malformed bag metadata: {exc}") from exc
+    if not isinstance(info, dict):
+        raise RecordingError(f"{meta}: malformed bag metadata: rosbag2_bagfile_information is not a mapping")
+    paths = info.get("relative_file_paths", [])
+    if not isinstance(paths, list) or not all(isinstance(r, str) for r in paths):
+        raise RecordingError(f"{meta}: malformed bag metadata: relative_file_paths must be a list of file names, "
+                             f"got {paths!r:.80}")
+    return paths
+
+
 class McapRecording:
     """A bag (one file or a directory of split files) opened for reading.
 
     Messages come in log-time order; ``cursor()`` offers rosbag2's sequential-reader
-    semantics (seek, filter set/reset mid-stream).
+    semantics (seek, filter set/reset mid-stream). Damage found while indexing (a cut-off
+    tail, chunks skipped for a failed CRC) is in ``problems()`` and, unless
+    ``log_problems=False`` (callers that print it themselves), logged as warnings.
     """
 
-    def __init__(self, path: str | os.PathLike[str], *, chunk_cache: int = 4) -> None:
+    def __init__(self, path: str | os.PathLike[str], *, chunk_cache: int = 4, log_problems: bool = True) -> None:
         self.path = Path(path)
         self.files = [index_file(f) for f in bag_files(path)]
+        if log_problems:  # every reader of a damaged file says so (replay, fuse ...), once per problem
+            for problem in self.problems():
+                _log.warning("recording %s", problem)
         self._cache: OrderedDict[tuple[int, int], bytes] = OrderedDict()
         self._cache_size = chunk_cache
         self._decoders: dict[tuple[int, int], Any] = {}
@@ -184,7 +238,10 @@ class McapRecording:
         for f in self.files:
             if not f.complete:
                 out.append(f"{f.path.name}: {f.lex.stop_reason}")
-            out.extend(f"{f.path.name}: {d}" for d in f.damaged_chunks)
+            if f.cut_chunk_note:
+                out.append(f"{f.path.name}: {f.cut_chunk_note}")
+            notes = [*f.lex.skipped, *f.damaged_chunks, *([f.lex.data_crc_problem] if f.lex.data_crc_problem else [])]
+            out.extend(f"{f.path.name}: {note}" for note in notes)
         return out
 
     def header(self) -> Header:
@@ -234,7 +291,12 @@ class McapRecording:
     def rosbag2_metadata(self) -> dict[str, Any] | None:
         """The parsed ``rosbag2`` BagMetadata of the last file that has one."""
         text = self.metadata().get(ROSBAG2_METADATA_NAME, {}).get(ROSBAG2_METADATA_KEY)
-        return parse_bag_metadata(text) if text else None
+        if not text:
+            return None
+        try:
+            return parse_bag_metadata(text)
+        except ValueError as exc:
+            raise RecordingError(f"{self.path}: malformed rosbag2 metadata record: {exc}") from exc
 
     def info(self):
         """A :class:`~msg_adapters.recording.info.BagInfo` (what ``ros2 bag info`` shows)."""
@@ -301,12 +363,11 @@ class McapRecording:
         _, chunk_no, offset, _ = entry
         if chunk_no < 0:
             with f.path.open("rb") as fh:
-                fh.seek(offset)
-                head = fh.read(9)
-                length = int.from_bytes(head[1:], "little")
-                record = parse_body(Opcode.MESSAGE, fh.read(length))
-                assert isinstance(record, Message)
-                return record
+                opcode, body = read_record_at(fh, offset)
+            record = parse_body(opcode, body)
+            if not isinstance(record, Message):
+                raise RecordingError(f"{f.path}: no message record at offset {offset} (file changed?)")
+            return record
         return message_at(self._chunk(fno, chunk_no), offset)
 
     def _chunk(self, fno: int, chunk_no: int) -> bytes:
@@ -316,13 +377,18 @@ class McapRecording:
             self._cache.move_to_end(key)
             return data
         f = self.files[fno]
+        offset, length = f.chunk_offsets[chunk_no], f.chunk_lengths[chunk_no]
         with f.path.open("rb") as fh:
-            fh.seek(f.chunk_offsets[chunk_no])
-            head = fh.read(9)
-            body = fh.read(int.from_bytes(head[1:], "little"))
-        record = parse_body(Opcode.CHUNK, body)
-        assert isinstance(record, Chunk)
-        data = chunk_data(record, validate_crc=False)  # validated while indexing
+            fh.seek(offset + RECORD_HEAD.size)
+            body = fh.read(length)  # the length the walk checked against the file
+        if len(body) < length:
+            raise RecordingError(f"{f.path}: chunk at offset {offset} is gone (file changed since it was opened)")
+        if chunk_no == f.cut_chunk:
+            data = salvage_cut_chunk(body)[1]
+        else:
+            record = parse_body(Opcode.CHUNK, body)
+            assert isinstance(record, Chunk)
+            data = chunk_data(record, validate_crc=False)  # validated while indexing
         self._cache[key] = data
         while len(self._cache) > self._cache_size:
             self._cache.popitem(last=False)
@@ -391,6 +457,6 @@ class BagCursor:
                                self._rec._payload(fno, entry).data)
 
 
-def open_recording(path: str | os.PathLike[str]) -> McapRecording:
+def open_recording(path: str | os.PathLike[str], *, log_problems: bool = True) -> McapRecording:
     """Open an MCAP file or bag directory for reading."""
-    return McapRecording(path)
+    return McapRecording(path, log_problems=log_problems)

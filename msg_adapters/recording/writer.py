@@ -7,8 +7,11 @@ Why our own chunk loop on top of the ``mcap`` record classes rather than ``mcap.
     (unbuffered file), and schemas/channels are written *outside* chunks the moment a
     topic is added, so a SIGKILL loses at most the open chunk and never a topic;
   * speed: one join per chunk and no per-message BytesIO copies, so 30 Hz VGA images
-    stay well above 200 MB/s (see bench/recording.py), and the chunk CRC is optional
-    (rosbag2's own default is ``noChunkCRC``).
+    stay well above 200 MB/s (see bench/recording.py);
+  * integrity: every chunk carries the CRC of its records and the DataEnd record the CRC
+    of the whole data section (MCAP's integrity checks; rosbag2 defaults to none), so a
+    reader can tell a corrupted chunk from a good one. An uncompressed chunk's bytes are
+    hashed once: its CRC is combined into the data-section CRC (``crc.crc32_combine``).
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ from mcap.records import (
 
 from .. import typestore as ts
 from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, TopicRecord, bag_metadata_yaml
+from .crc import crc32_combine
 from .lexer import MAGIC
 from .qos import dump_qos_profiles, resolve_qos
 
@@ -70,12 +74,16 @@ class McapRecorder:
     (noisy camera images barely compress, and lz4 would halve the write rate); it
     re-probes every few chunks. ``zstd`` compresses harder at a CPU cost, ``none`` is
     fastest. ``metadata`` (str -> str) is stored at once in a ``tactile_field_ros``
-    metadata record and as rosbag2 ``custom_data`` at close.
+    metadata record and as rosbag2 ``custom_data`` at close. ``crc=False`` writes 0 (the
+    spec's "not computed") for the chunk and data-section CRCs. ``bag_file_name`` is the
+    name the rosbag2 metadata gives the file (default: the path's), for a file written
+    under a temporary name and renamed when complete.
     """
 
     def __init__(self, path: str | os.PathLike[str], *, chunk_size: int = 4 * 1024 * 1024,
                  compression: str = "auto", metadata: dict[str, str] | None = None,
-                 chunk_crc: bool = False, zstd_level: int = 1, overwrite: bool = False) -> None:
+                 crc: bool = True, zstd_level: int = 1, overwrite: bool = False,
+                 bag_file_name: str | None = None) -> None:
         if compression not in COMPRESSIONS:
             raise ValueError(f"compression: {compression!r} is not one of {COMPRESSIONS}")
         if not isinstance(chunk_size, int) or chunk_size < 1024:
@@ -89,7 +97,9 @@ class McapRecorder:
         self._auto_use_lz4 = True
         self._auto_countdown = 0
         self._chunk_size = chunk_size
-        self._chunk_crc = chunk_crc
+        self._crc = crc
+        self._data_crc: int | None = 0 if crc else None  # running CRC of the data section; None once it ends
+        self._bag_file_name = bag_file_name or self.path.name
         self._file = open(self.path, "wb", buffering=0)  # noqa: SIM115 - closed in close()
         self._offset = 0
         self._closed = False
@@ -226,10 +236,12 @@ class McapRecorder:
         self._finish_chunk()
         topics = [TopicRecord(n, t.typename, t.qos_yaml, t.type_hash, t.count) for n, t in self._topics.items()]
         self.add_metadata(ROSBAG2_METADATA_NAME, {ROSBAG2_METADATA_KEY: bag_metadata_yaml(
-            file_name=self.path.name, topics=topics, start_ns=self._stats.message_start_time,
+            file_name=self._bag_file_name, topics=topics, start_ns=self._stats.message_start_time,
             end_ns=self._stats.message_end_time, message_count=self._stats.message_count,
             compression=self._compression, custom_data=self._metadata)})
-        self._write_record(DataEnd(data_section_crc=0))
+        data_crc = self._data_crc or 0
+        self._data_crc = None  # the summary and footer are not part of the data section
+        self._write_record(DataEnd(data_section_crc=data_crc))
         self._write_summary()
         self._closed = True
         self._file.close()
@@ -250,15 +262,21 @@ class McapRecorder:
         if self._closed:
             raise ValueError(f"recorder: {self.path} is already closed")
 
-    def _write(self, data: bytes | memoryview) -> None:
+    def _write(self, data: bytes | memoryview, crc: int | None = None) -> None:
+        """Write ``data``; ``crc``: its CRC-32 when already known (combined in, not recomputed)."""
+        self._add_to_data_crc(data, crc)
         view = memoryview(data)
         while view:
             n = self._file.write(view)
             view = view[n:]
         self._offset += len(data)
 
-    def _writev(self, pieces: list) -> None:
+    def _writev(self, pieces: list, crc: int | None = None) -> None:
         """Gather-write (one syscall per 512 pieces) so big payloads are never copied."""
+        if self._data_crc is not None:
+            if crc is None:
+                crc = _crc_of_pieces(pieces)
+            self._data_crc = crc32_combine(self._data_crc, crc, sum(len(p) for p in pieces))
         fd = self._file.fileno()
         for i in range(0, len(pieces), 512):
             group = pieces[i:i + 512]
@@ -267,6 +285,14 @@ class McapRecorder:
             if done < want:  # short write (rare on regular files): finish the rest plainly
                 self._file.write(b"".join(bytes(p) for p in group)[done:])
             self._offset += want
+
+    def _add_to_data_crc(self, data: bytes | memoryview, crc: int | None) -> None:
+        if self._data_crc is None:
+            return
+        if crc is None:
+            self._data_crc = zlib.crc32(data, self._data_crc)
+        else:
+            self._data_crc = crc32_combine(self._data_crc, crc, len(data))
 
     def _chunk_mode(self) -> str:
         if self._compression != "auto":
@@ -298,28 +324,30 @@ class McapRecorder:
             return
         raw_len = self._chunk_len
         mode = self._chunk_mode()
-        if mode == "none" and not self._chunk_crc:
-            raw, data, crc = None, None, 0  # written straight from the message pieces (no copy)
+        if mode == "none":
+            data = None  # written straight from the message pieces (no copy)
+            crc = _crc_of_pieces(self._pieces) if self._crc else 0
         else:
             raw = b"".join(self._pieces)
-            data = raw if mode == "none" else self._compress(raw)
+            data = self._compress(raw)
             if self._compression == "auto" and mode == "lz4":
                 self._auto_use_lz4 = len(data) <= _AUTO_MIN_GAIN * raw_len
                 if not self._auto_use_lz4:
                     data, mode = raw, "none"
                     self._auto_countdown = _AUTO_PROBE_EVERY
-            crc = zlib.crc32(raw) if self._chunk_crc else 0
+            crc = zlib.crc32(raw) if self._crc else 0
         comp = b"" if mode == "none" else mode.encode()
         data_len = raw_len if data is None else len(data)
         body_len = 8 + 8 + 8 + 4 + 4 + len(comp) + 8 + data_len
         head = _CHUNK_HEAD.pack(Opcode.CHUNK, body_len, self._chunk_start, self._chunk_end, raw_len, crc)
         chunk_offset = self._offset
         head += struct.pack("<I", len(comp)) + comp + struct.pack("<Q", data_len)
+        known = crc if self._crc and mode == "none" else None  # the stored bytes are the records
+        self._write(head)
         if data is None:
-            self._writev([head, *self._pieces])
+            self._writev(self._pieces, known)
         else:
-            self._write(head)
-            self._write(data)
+            self._write(data, known)
         chunk_length = self._offset - chunk_offset
         builder = RecordBuilder()
         offsets = {}
@@ -374,6 +402,13 @@ class McapRecorder:
         self._write_record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
                                   summary_crc=crc))
         self._write(MAGIC)
+
+
+def _crc_of_pieces(pieces: list) -> int:
+    crc = 0
+    for piece in pieces:
+        crc = zlib.crc32(piece, crc)
+    return crc
 
 
 def _compressor(compression: str, zstd_level: int):

@@ -23,5 +23,5 @@ def run(args: argparse.Namespace) -> int:
     """Print the info text; exit 0 (also for damaged files, which are flagged in the text)."""
     from msg_adapters.recording import format_info, open_recording
 
-    print(format_info(open_recording(args.path).info(), verbose=args.verbose))
+    print(format_info(open_recording(args.path, log_problems=False).info(), verbose=args.verbose))
     return 0

@@ -1,0 +1,120 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""Chunk payloads: bounded decompression, the CRC check, and what a cut-off chunk still holds.
+
+Why a module of its own: every byte count in a chunk (its uncompressed size, a zstd frame's
+content size, an lz4 frame's blocks) comes from the file and is untrusted. Decompression
+here produces at most the size the chunk header declares (plus one byte, to notice more), in
+steps of ``_STEP`` bytes, so a garbled header or a decompression bomb costs at most what the
+chunk claims, never what a frame inside it claims. A chunk whose CRC fails is refused,
+so corrupted payloads are never passed on; a CRC of 0 means "not computed" (MCAP spec).
+"""
+
+from __future__ import annotations
+
+import zlib
+
+from mcap.records import Chunk
+
+from .errors import RecordingError
+from .lexer import CHUNK_FIXED_HEAD, whole_records_length
+
+_STEP = 1 << 20  # decompressed bytes asked for at a time
+
+
+def chunk_data(chunk: Chunk, *, validate_crc: bool = True) -> bytes:
+    """The chunk's records, decompressed and CRC-checked; RecordingError when they are damaged."""
+    size = chunk.uncompressed_size
+    data = decompress(chunk.compression, chunk.data, size)
+    if len(data) != size:
+        raise RecordingError(f"chunk: {len(data)}{'+' if len(data) > size else ''} bytes after decompression, "
+                             f"header says {size}")
+    if validate_crc and chunk.uncompressed_crc != 0:
+        crc = zlib.crc32(data)
+        if crc != chunk.uncompressed_crc:
+            raise RecordingError(f"chunk: CRC mismatch (corrupt chunk: header says {chunk.uncompressed_crc:#010x}, "
+                                 f"data gives {crc:#010x})")
+    return data
+
+
+def decompress(compression: str, data: bytes, limit: int, *, partial: bool = False) -> bytes:
+    """At most ``limit + 1`` decompressed bytes (one more than a valid chunk holds, to tell "too many").
+
+    ``partial``: ``data`` is the cut-off start of a frame; return what its complete blocks give
+    instead of raising for the missing end.
+    """
+    if compression == "":
+        return data
+    if compression == "zstd":
+        return _zstd(data, limit, partial)
+    if compression == "lz4":
+        return _lz4(data, limit, partial)
+    raise RecordingError(f"chunk: unsupported compression {compression!r}")
+
+
+def _zstd(data: bytes, limit: int, partial: bool) -> bytes:
+    import zstandard
+
+    try:
+        declared = zstandard.frame_content_size(data)
+    except zstandard.ZstdError as exc:
+        raise RecordingError(f"chunk: not a zstd frame ({exc})") from exc
+    if declared > limit:  # -1: the frame does not say
+        raise RecordingError(f"chunk: zstd frame says {declared} bytes, chunk header says {limit}")
+    pieces, got = [], 0
+    try:
+        with zstandard.ZstdDecompressor().stream_reader(data) as reader:
+            while got <= limit:
+                piece = reader.read(min(_STEP, limit + 1 - got))
+                if not piece:
+                    break
+                pieces.append(piece)
+                got += len(piece)
+    except zstandard.ZstdError as exc:
+        if not partial:
+            raise RecordingError(f"chunk: corrupt zstd data ({exc})") from exc
+    return b"".join(pieces)
+
+
+def _lz4(data: bytes, limit: int, partial: bool) -> bytes:
+    import lz4.frame
+
+    decompressor = lz4.frame.LZ4FrameDecompressor()
+    pieces, got = [], 0
+    pending = data
+    try:
+        while got <= limit:
+            piece = decompressor.decompress(pending, max_length=min(_STEP, limit + 1 - got))
+            pending = b""
+            pieces.append(piece)
+            got += len(piece)
+            if decompressor.eof or decompressor.needs_input:  # frame end, or all input used (cut-off frame)
+                break
+    except RuntimeError as exc:  # lz4.frame's error for corrupt frames
+        if not partial:
+            raise RecordingError(f"chunk: corrupt lz4 data ({exc})") from exc
+    return b"".join(pieces)
+
+
+def salvage_cut_chunk(body: bytes) -> tuple[Chunk, bytes]:
+    """The header of a chunk whose record was cut off, and the complete records its bytes still hold.
+
+    Why: a recording cut at 10 % of a large uncompressed (or lz4 / zstd) chunk still holds
+    hundreds of whole messages; readers that need the whole chunk (the mcap library's stream
+    reader) lose all of them. The chunk CRC covers the whole chunk, so these records cannot
+    be checked: they are what the writer handed to the OS before the cut.
+    """
+    if len(body) < CHUNK_FIXED_HEAD.size:
+        raise RecordingError("cut-off chunk: its header is incomplete")
+    start, end, size, crc, name_length = CHUNK_FIXED_HEAD.unpack_from(body)
+    pos = CHUNK_FIXED_HEAD.size
+    if pos + name_length + 8 > len(body):
+        raise RecordingError("cut-off chunk: its header is incomplete")
+    try:
+        compression = body[pos:pos + name_length].decode()
+    except UnicodeDecodeError as exc:
+        raise RecordingError("cut-off chunk: compression name is not UTF-8") from exc
+    records = decompress(compression, body[pos + name_length + 8:], size, partial=True)[:size]
+    header = Chunk(message_start_time=start, message_end_time=end, uncompressed_size=size, uncompressed_crc=crc,
+                   compression=compression, data=b"")
+    return header, records[:whole_records_length(records)]
