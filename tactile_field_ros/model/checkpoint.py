@@ -4,6 +4,9 @@
 
 Resume data (optimizer moments) goes to ``<stem>.optim.safetensors`` with its non-tensor part in the JSON,
 so nothing is ever pickled.
+
+Both files are untrusted input: a JSON of the wrong shape, weights cut off or of other shapes than the
+config says are refused in one line naming the file and the key or tensor, before the model is built.
 """
 
 from __future__ import annotations
@@ -14,10 +17,12 @@ from pathlib import Path
 from typing import Any
 
 import torch
-from safetensors.torch import load_file, save_file
+from safetensors.torch import save_file
 
 from tactile_field_ros.model.config import ModelConfig
+from tactile_field_ros.model.device import resolve_device
 from tactile_field_ros.model.network import TactileLRM
+from tactile_field_ros.model.weights_io import check_state_dict, read_tensor_file
 from tactile_field_ros.types import ValidationError
 
 FORMAT = "tactile_field_ros.checkpoint/1"
@@ -46,12 +51,24 @@ def _optimizer_to_flat(opt: torch.optim.Optimizer) -> tuple[dict[str, torch.Tens
     return tensors, {"param_groups": sd["param_groups"], "scalars": scalars}
 
 
-def _optimizer_from_flat(tensors: dict[str, torch.Tensor], meta: dict[str, Any]) -> dict[str, Any]:
+def _optimizer_from_flat(tensors: dict[str, torch.Tensor], meta: object, source: str) -> dict[str, Any]:
+    """Rebuild an optimizer state dict, refusing a JSON or tensor file of the wrong shape by key."""
+    groups = meta.get("param_groups") if isinstance(meta, dict) else None
+    if not (isinstance(groups, list) and all(isinstance(g, dict) and isinstance(g.get("params"), list)
+                                             for g in groups)):
+        raise ValidationError(f"{source}: key 'optimizer.param_groups': expected a list of objects with 'params'")
+    scalars = meta.get("scalars", {})
+    if not isinstance(scalars, dict) or not all(isinstance(v, dict) for v in scalars.values()):
+        raise ValidationError(f"{source}: key 'optimizer.scalars': expected an object of objects")
     state: dict[int, dict[str, Any]] = {}
     for name, t in tensors.items():
-        pid, k = name.split(".", 1)
+        pid, _, k = name.partition(".")
+        if not (pid.isdigit() and k):
+            raise ValidationError(f"{source}: optimizer tensor {name!r} is not named '<param id>.<state key>'")
         state.setdefault(int(pid), {})[k] = t
-    for pid, sc in meta.get("scalars", {}).items():
+    for pid, sc in scalars.items():
+        if not pid.isdigit():
+            raise ValidationError(f"{source}: key 'optimizer.scalars': {pid!r} is not a parameter id")
         state.setdefault(int(pid), {}).update(sc)
     return {"state": state, "param_groups": meta["param_groups"]}
 
@@ -76,32 +93,62 @@ def save_checkpoint(path: str | os.PathLike[str], model: TactileLRM, *, train_st
 
 
 def read_checkpoint_meta(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """The JSON part of a checkpoint."""
+    """The JSON part of a checkpoint: an object with the expected format and a ``model`` object."""
     stem = checkpoint_stem(path)
     js = stem.with_name(stem.name + ".json")
     if not js.is_file():
         raise ValidationError(f"checkpoint {stem}: missing {js.name}")
-    meta = json.loads(js.read_text())
+    try:
+        meta = json.loads(js.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValidationError(f"checkpoint {js}: not valid JSON: {exc}") from None
+    if not isinstance(meta, dict):
+        raise ValidationError(f"checkpoint {js}: expected a JSON object at the top level, got a "
+                              f"{type(meta).__name__}")
     if meta.get("format") != FORMAT:
         raise ValidationError(f"checkpoint {js}: format {meta.get('format')!r}, expected {FORMAT!r}")
+    if "model" not in meta:
+        raise ValidationError(f"checkpoint {js}: missing key 'model' (the model config)")
+    for key in ("model", "train_state", "extra"):
+        if key in meta and not isinstance(meta[key], dict):
+            raise ValidationError(f"checkpoint {js}: key {key!r}: expected an object, got a "
+                                  f"{type(meta[key]).__name__}")
     return meta
+
+
+def checkpoint_config(path: str | os.PathLike[str]) -> ModelConfig:
+    """The model config a checkpoint's JSON holds, its errors naming the file."""
+    return _model_config(read_checkpoint_meta(path), checkpoint_stem(path))
+
+
+def _model_config(meta: dict[str, Any], stem: Path) -> ModelConfig:
+    try:
+        return ModelConfig.from_dict(meta["model"])
+    except ValidationError as exc:
+        raise ValidationError(f"checkpoint {stem.with_name(stem.name + '.json')}: key 'model': {exc}") from None
 
 
 def load_checkpoint(path: str | os.PathLike[str], device: str | torch.device = "cpu"
                     ) -> tuple[TactileLRM, dict[str, Any]]:
-    """Load (model, meta) from ``<stem>.safetensors`` + ``<stem>.json``."""
+    """Load (model, meta) from ``<stem>.safetensors`` + ``<stem>.json``; the device is checked first.
+
+    The model is laid out on the meta device and the weights checked against it before anything is
+    allocated, so a config claiming huge widths costs nothing until the weights file backs it.
+    """
+    target = resolve_device(device)
     stem = checkpoint_stem(path)
     meta = read_checkpoint_meta(stem)
+    config = _model_config(meta, stem)
     weights = stem.with_name(stem.name + ".safetensors")
     if not weights.is_file():
         raise ValidationError(f"checkpoint {stem}: missing {weights.name}")
-    model = TactileLRM(ModelConfig.from_dict(meta["model"]))
-    state = load_file(str(weights), device="cpu")
-    result = model.load_state_dict(state, strict=False)
-    if result.missing_keys or result.unexpected_keys:
-        raise ValidationError(f"checkpoint {weights}: missing keys {result.missing_keys[:5]}, unexpected "
-                              f"{result.unexpected_keys[:5]}")
-    return model.to(device), meta
+    state = read_tensor_file(weights)
+    with torch.device("meta"):
+        model = TactileLRM(config)
+    expected = model.state_dict()
+    check_state_dict(state, expected, f"checkpoint {weights}")
+    model.load_state_dict({k: v.to(expected[k].dtype) for k, v in state.items()}, strict=True, assign=True)
+    return model.to(target), meta
 
 
 def load_optimizer_state(path: str | os.PathLike[str], optimizer: torch.optim.Optimizer) -> bool:
@@ -111,5 +158,10 @@ def load_optimizer_state(path: str | os.PathLike[str], optimizer: torch.optim.Op
     opt_file = stem.with_name(stem.name + ".optim.safetensors")
     if "optimizer" not in meta or not opt_file.is_file():
         return False
-    optimizer.load_state_dict(_optimizer_from_flat(load_file(str(opt_file)), meta["optimizer"]))
+    source = f"checkpoint {opt_file}"
+    flat = _optimizer_from_flat(read_tensor_file(opt_file), meta["optimizer"], source)
+    try:
+        optimizer.load_state_dict(flat)
+    except (ValueError, KeyError) as exc:  # torch's own refusal of a state that does not fit this optimizer
+        raise ValidationError(f"{source}: does not fit the optimizer: {exc}") from None
     return True

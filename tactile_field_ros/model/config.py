@@ -10,10 +10,28 @@ same layer types at widths that train on two CPU cores.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from tactile_field_ros.types import ValidationError
+
+
+def _is_int(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_finite_number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+#: What each annotation of ModelConfig accepts (a config read from JSON may hold anything): check, wording.
+_FIELD_KINDS = {
+    "int": (_is_int, "an integer"),
+    "float": (_is_finite_number, "a finite number"),
+    "str": (lambda value: isinstance(value, str), "a string"),
+    "dict[str, Any]": (lambda value: isinstance(value, dict), "a mapping"),
+}
 
 
 @dataclass(frozen=True)
@@ -51,6 +69,12 @@ class ModelConfig:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            accepts, wanted = _FIELD_KINDS[f.type]
+            value = getattr(self, f.name)
+            if not accepts(value):
+                raise ValidationError(f"model config {f.name}: expected {wanted}, got {type(value).__name__} "
+                                      f"{value!r}")
         positive = [
             "image_size", "patch_size", "encoder_dim", "encoder_layers", "encoder_heads", "camera_dim",
             "transformer_dim", "transformer_layers", "transformer_heads", "triplane_low_res", "triplane_dim",

@@ -30,6 +30,7 @@ from tactile_field_ros.model.camera import pixel_rays
 from tactile_field_ros.model.checkpoint import checkpoint_stem, load_checkpoint, load_optimizer_state, save_checkpoint
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import TactileFieldDataset
+from tactile_field_ros.model.device import resolve_device as resolve_torch_device
 from tactile_field_ros.model.losses import LossWeights, load_lpips, photometric_loss, total_loss, volumetric_loss
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.openlrm import load_openlrm
@@ -145,13 +146,8 @@ def load_train_config(spec: str | os.PathLike[str] | dict[str, Any]) -> TrainCon
 
 
 def resolve_device(name: str) -> torch.device:
-    """'auto' -> cuda when available; 'cuda' refused clearly when no GPU is present."""
-    if name == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    dev = torch.device(name)
-    if dev.type == "cuda" and not torch.cuda.is_available():
-        raise ValidationError(f"train config device: {name!r} requested but CUDA is not available")
-    return dev
+    """The training device; a device this machine lacks is refused before any work, listing those it has."""
+    return resolve_torch_device(name, "train config device")
 
 
 def apply_freeze(model: TactileLRM, prefixes: list[str]) -> list[str]:
