@@ -9,9 +9,11 @@ core objects (no copies); raw CDR from recordings is decoded once per message th
 ``msg_adapters``; with ``strict_cdr=True`` every in-process message also takes the CDR round trip a
 real middleware would impose, which the tests use to show both paths agree.
 
-A handler that raises on bad input has that message dropped, counted and logged in one line, and the
-host keeps going. ``close()`` (also on errors and Ctrl-C, via the context manager) shuts the
-components down and flushes every sink.
+A handler that raises on bad input (``nodes.handler_policy``) has that message dropped, counted by
+reason and logged in one line, and the host keeps going; any other exception is a bug: it is logged
+with its traceback, counted in ``HostStats.errors``, and ``close()`` raises ``HandlerErrors`` once
+everything is flushed, so a run (and a test) with a bug never passes silently. ``close()`` (also on
+errors and Ctrl-C, via the context manager) shuts the components down and flushes every sink.
 """
 
 from __future__ import annotations
@@ -24,8 +26,9 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
-from msg_adapters import registry
+from msg_adapters import registry, typestore
 from nodes.component import Component, In
+from nodes.handler_policy import HandlerErrors, UndecodableMessage, is_input_error, reason
 
 log = logging.getLogger("tactile_field_ros.local_host")
 
@@ -53,17 +56,27 @@ class Sink(Protocol):
 
 @dataclass
 class HostStats:
-    """What a run did: messages delivered and dropped, by topic and by (node, topic, reason)."""
+    """What a run did: messages delivered, dropped as bad input and failed by bugs.
+
+    ``dropped`` and ``errors`` are keyed by (node, topic, exception type); a timer's topic is
+    ``<timer>``.
+    """
 
     delivered: Counter = field(default_factory=Counter)
     published: Counter = field(default_factory=Counter)
     dropped: Counter = field(default_factory=Counter)
+    errors: Counter = field(default_factory=Counter)
     timer_calls: Counter = field(default_factory=Counter)
 
     @property
     def dropped_total(self) -> int:
         """All dropped messages."""
         return sum(self.dropped.values())
+
+    @property
+    def errors_total(self) -> int:
+        """All handler and timer calls that failed with a programming error."""
+        return sum(self.errors.values())
 
 
 def message_stamp(msg: Any) -> int | None:
@@ -90,10 +103,12 @@ class LocalHost:
         *,
         remap: dict[str, str] | None = None,
         strict_cdr: bool = False,
+        fail_on_errors: bool = True,
     ) -> None:
         self.components = list(components)
         self.remap = dict(remap or {})
         self.strict_cdr = strict_cdr
+        self.fail_on_errors = fail_on_errors
         self.stats = HostStats()
         self.now_ns = 0
         self._queue: list[tuple[int, int, str, str, Any, Any]] = []
@@ -222,13 +237,22 @@ class LocalHost:
                 progress(1)
         return self.stats
 
+    def _handler_failed(self, node: str, topic: str, stamp: int, exc: Exception) -> None:
+        """Count and log a failed handler or timer call: a drop for bad input, an error for a bug."""
+        key = (node, topic, reason(exc))
+        if is_input_error(exc):
+            self.stats.dropped[key] += 1
+            log.warning("%s: dropped message on %s at %d ns: %s: %s", node, topic, stamp, reason(exc), exc)
+        else:
+            self.stats.errors[key] += 1
+            log.error("%s: bug in the handler of %s at %d ns", node, topic, stamp, exc_info=exc)
+
     def _fire_timer(self, comp: Component, until_ns: int | None) -> None:
         self.stats.timer_calls[comp.name] += 1
         try:
             comp.on_timer(self.now_ns)
-        except Exception as exc:  # noqa: BLE001 - a failing timer must not stop the graph
-            self.stats.dropped[(comp.name, "<timer>", type(exc).__name__)] += 1
-            log.warning("%s: timer failed at %d ns: %s: %s", comp.name, self.now_ns, type(exc).__name__, exc)
+        except Exception as exc:  # noqa: BLE001 - classified: a failing timer must not stop the graph
+            self._handler_failed(comp.name, "<timer>", self.now_ns, exc)
         period = int(round(comp.timer_period_s * 1e9))
         if self._live_sources > 0 or (until_ns is not None and self.now_ns + period <= until_ns):
             self._push(self.now_ns + period, "", "", None, origin=("timer", comp))
@@ -243,10 +267,8 @@ class LocalHost:
             try:
                 msg = self._as_core(payload, typename, sub.port.msg_type, decoded)
                 sub.handler(msg)
-            except Exception as exc:  # noqa: BLE001 - bad input is dropped, counted and logged
-                self.stats.dropped[(sub.component.name, topic, type(exc).__name__)] += 1
-                log.warning("%s: dropped message on %s at %d ns: %s: %s",
-                            sub.component.name, topic, stamp, type(exc).__name__, exc)
+            except Exception as exc:  # noqa: BLE001 - classified: dropped as bad input or counted as a bug
+                self._handler_failed(sub.component.name, topic, stamp, exc)
                 continue
             self.stats.delivered[topic] += 1
 
@@ -254,7 +276,7 @@ class LocalHost:
         if core_type in cache:
             return cache[core_type]
         if isinstance(payload, RawMessage):
-            msg = registry.decode(payload.data, payload.typename, core_type)
+            msg = _decode_recorded(payload, core_type)
         elif self.strict_cdr:
             msg = registry.decode(registry.encode(payload, typename), typename, core_type)
         else:
@@ -265,6 +287,13 @@ class LocalHost:
         return msg
 
     # -- shutdown ----------------------------------------------------------------------------
+
+    def _raise_for_errors(self) -> None:
+        if self.fail_on_errors and self.stats.errors:
+            counts = ", ".join(f"{node} on {topic}: {n} x {kind}"
+                               for (node, topic, kind), n in sorted(self.stats.errors.items()))
+            raise HandlerErrors(f"local host: {self.stats.errors_total} handler call(s) failed with a "
+                                f"programming error (tracebacks logged): {counts}")
 
     def close(self) -> None:
         """Shut components down and flush every sink (idempotent)."""
@@ -286,9 +315,28 @@ class LocalHost:
                 errors.append(f"sink {sink!r}: {exc}")
         if errors:
             raise RuntimeError("local host shutdown had errors: " + "; ".join(errors))
+        self._raise_for_errors()
 
     def __enter__(self) -> LocalHost:
         return self
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _decode_recorded(payload: RawMessage, core_type: type) -> Any:
+    """A recorded message as ``core_type``; bytes or a type name that do not fit are bad input.
+
+    Only the two steps that judge the recording are caught (which converter its type name selects,
+    and whether its bytes parse as CDR); the converter itself raises ValidationError on bad content,
+    and anything else it raises is a bug that must surface.
+    """
+    try:
+        conv = registry.conversion(core_type, payload.typename)
+    except TypeError as exc:
+        raise UndecodableMessage(f"recorded type {payload.typename!r}: {exc}") from exc
+    try:
+        msg = typestore.deserialize(payload.data, conv.typename)
+    except ValueError as exc:
+        raise UndecodableMessage(str(exc)) from exc
+    return conv.from_msg(msg)

@@ -12,10 +12,12 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from typing import Any
 
 from msg_adapters import registry
 from msg_adapters.recording.writer import McapRecorder
+from nodes.component import param
 from nodes.local_host import RawMessage
 
 #: QoS a recorded topic is declared with when its publisher is not known (rosbag2 records what it sees).
@@ -71,53 +73,80 @@ class RecorderSink:
         self.recorder.close()
 
 
+@dataclass(frozen=True)
+class RecorderParams:
+    """Parameters of the recorder executable."""
+
+    path: str = param("recording.mcap", "MCAP file to write (an existing file is not overwritten)")
+    topics: str = param("", "comma-separated topics to record; empty: every topic with a known type")
+    discovery_period_s: float = param(1.0, "how often new topics are looked for", low=0.05, high=60.0)
+
+
+def make_recorder_node(**node_kwargs: Any) -> Any:
+    """The rclpy recorder node: raw subscriptions, bytes to the file unchanged (rclpy must be initialized)."""
+    from rclpy.node import Node
+    from rclpy.qos import qos_profile_sensor_data
+
+    from msg_adapters.typestore import has_type, msg_class
+    from nodes.rclpy_host import HandlerGuard, ParameterBinding
+
+    class RecorderNode(Node):
+        """Subscribes to the wanted topics as serialized messages and writes them to one MCAP file."""
+
+        def __init__(self) -> None:
+            super().__init__("recorder", **node_kwargs)
+            self.parameters = ParameterBinding(self, RecorderParams)
+            p = self.parameters.params
+            self.wanted = {t.strip() for t in p.topics.split(",") if t.strip()}
+            self.recorder = McapRecorder(p.path)
+            self.parameters.declare(on_change=lambda params: None)
+            self.guard = HandlerGuard(self.get_logger())
+            self.subscribed: set[str] = set()
+            self.count = 0
+            self.discover()
+            self.create_timer(p.discovery_period_s, lambda: self.guard.call("<timer>", self.discover))
+            self.get_logger().info(f"recorder ready: writing {p.path}")
+
+        def discover(self) -> None:
+            """Subscribe to every wanted topic that has appeared since the last look."""
+            for topic, types in self.get_topic_names_and_types():
+                if topic in self.subscribed or (self.wanted and topic not in self.wanted) or not types:
+                    continue
+                if not has_type(types[0]):
+                    continue
+                self.recorder.add_topic(topic, types[0], "sensor")
+                self.create_subscription(msg_class(types[0]), topic,
+                                         lambda data, t=topic: self.guard.call(t, self._write, t, data),
+                                         qos_profile_sensor_data, raw=True)
+                self.subscribed.add(topic)
+                self.get_logger().info(f"recording {topic} ({types[0]})")
+
+        def _write(self, topic: str, data: bytes) -> None:
+            self.recorder.write(topic, self.get_clock().now().nanoseconds, bytes(data))
+            self.count += 1
+
+        @property
+        def handler_errors(self) -> int:
+            """Writes that failed with an error (a full disk, a bug)."""
+            return sum(self.guard.errors.values())
+
+        def shutdown(self) -> None:
+            """Finish the file (last chunk, summary, footer) so every tool reads it."""
+            self.recorder.close()
+            self.get_logger().info(f"recorder stopped: {self.count} message(s) on {len(self.subscribed)} topic(s) "
+                                   f"in {self.parameters.params.path}; {self.guard.summary()}")
+
+    return RecorderNode()
+
+
 def main(argv: list[str] | None = None) -> int:
     """``ros2 run tactile_field_ros recorder --ros-args -p path:=out.mcap -p topics:="a,b"``.
 
     Subscribes to the wanted topics as serialized (raw) messages, so bytes go to the file unchanged, and
-    picks up topics that appear later (checked every second). ``topics`` empty records every topic.
-    Equivalent to ``ros2 bag record -s mcap``; it exists so one parameter file can describe a capture.
-    Not exercised by the test suite (no rclpy here): the sink above is what the tests cover.
+    picks up topics that appear later. ``topics`` empty records every topic. Equivalent to
+    ``ros2 bag record -s mcap``; it exists so one parameter file can describe a capture. Ctrl-C (or
+    ``ros2 launch`` stopping) closes the file properly and exits 0.
     """
-    import sys
+    from nodes.rclpy_host import run_node
 
-    try:
-        import rclpy
-        from rclpy.qos import qos_profile_sensor_data
-    except ImportError:
-        print("recorder: rclpy is not available; without ROS record with `tactile-field run PARAMS --record OUT`",
-              file=sys.stderr)
-        return 1
-    from msg_adapters.typestore import has_type, msg_class
-
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    node = rclpy.create_node("recorder")
-    path = node.declare_parameter("path", "recording.mcap").value
-    wanted = {t for t in str(node.declare_parameter("topics", "").value).split(",") if t}
-    recorder = McapRecorder(path)
-    subscribed: set[str] = set()
-
-    def discover() -> None:
-        for topic, types in node.get_topic_names_and_types():
-            if topic in subscribed or (wanted and topic not in wanted) or not types or not has_type(types[0]):
-                continue
-            recorder.add_topic(topic, types[0], "sensor")
-            node.create_subscription(
-                msg_class(types[0]), topic,
-                lambda data, t=topic: recorder.write(t, node.get_clock().now().nanoseconds, bytes(data)),
-                qos_profile_sensor_data, raw=True)
-            subscribed.add(topic)
-            node.get_logger().info(f"recording {topic} ({types[0]})")
-
-    discover()
-    node.create_timer(1.0, discover)
-    try:
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        recorder.close()
-        node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return 0
+    return run_node("recorder", make_recorder_node, argv)
