@@ -5,9 +5,11 @@
 A bag written by the real ``ros2 bag record``, the ``ros2 bag info`` / ``tactile-field info``
 figures side by side, and the files a replay graph needs.
 
-Run as a script (``python rosbag2_support.py publish``) it is a small rclpy publisher of one topic per
-port QoS class of the package, offering exactly the profiles the rclpy host gives those classes, so
-what rosbag2 records from it is what it records from our nodes.
+Run as a script it is a small rclpy process of the test's own, in the test's ROS environment:
+``publish`` offers one topic per port QoS class of the package with exactly the profiles the rclpy
+host gives those classes (so what rosbag2 records from it is what it records from our nodes);
+``wait-subscribed TOPIC=N ...`` returns once each topic has N subscriptions; ``take TOPIC TYPE OUT``
+writes the first message of a latched topic to OUT as CDR bytes.
 """
 
 from __future__ import annotations
@@ -150,5 +152,60 @@ def replay_files(out: Path, capture: Path, grid_size: int = 24) -> tuple[Path, P
     return calibration, density
 
 
-if __name__ == "__main__" and sys.argv[1:] == ["publish"]:
-    _publish_forever()
+def _wait_subscribed(wanted: dict[str, int]) -> None:  # pragma: no cover - runs in its own process
+    """Return once every topic has at least its number of subscriptions (the caller bounds the time)."""
+    import rclpy
+
+    rclpy.init()
+    node = rclpy.create_node("rosbag2_test_graph_watch")
+    while any(node.count_subscribers(t) < n for t, n in wanted.items()):
+        time.sleep(0.1)
+    print("subscribed", flush=True)
+
+
+def _take(topic: str, typename: str, out: Path) -> None:  # pragma: no cover - runs in its own process
+    """Write the first message of a latched topic as CDR (the caller bounds the time)."""
+    import rclpy
+    from rclpy.serialization import serialize_message
+    from rosidl_runtime_py.utilities import get_message
+
+    from nodes.rclpy_host import qos_profile
+
+    rclpy.init()
+    node = rclpy.create_node("rosbag2_test_take")
+    got: list[bytes] = []
+    node.create_subscription(get_message(typename), topic, lambda m: got.append(serialize_message(m)),
+                             qos_profile("latched"))
+    while not got:
+        rclpy.spin_once(node, timeout_sec=0.1)
+    out.write_bytes(got[0])
+    print("took", flush=True)
+
+
+def wait_subscribed(env: dict[str, str], wanted: dict[str, int], timeout_s: float = START_TIMEOUT_S) -> None:
+    """Wait until each (fully qualified) topic has its number of subscriptions in the running graph."""
+    from ros2_support import RosProcess
+
+    args = [f"{t}={n}" for t, n in wanted.items()]
+    done = RosProcess([sys.executable, __file__, "wait-subscribed", *args], env).wait(timeout_s)
+    assert done.returncode == 0 and "subscribed" in done.output, f"subscriptions {wanted} not seen: {done.output}"
+
+
+def take_latched(env: dict[str, str], topic: str, typename: str, out: Path, timeout_s: float) -> bytes:
+    """The CDR bytes of the message a latched topic holds (what a late subscriber gets)."""
+    from ros2_support import RosProcess
+
+    done = RosProcess([sys.executable, __file__, "take", topic, typename, str(out)], env).wait(timeout_s)
+    assert done.returncode == 0 and out.is_file(), f"no message on {topic} within {timeout_s} s: {done.output}"
+    return out.read_bytes()
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] == ["publish"]:
+        _publish_forever()
+    elif sys.argv[1:2] == ["wait-subscribed"]:
+        _wait_subscribed({t: int(n) for t, n in (a.rsplit("=", 1) for a in sys.argv[2:])})
+    elif sys.argv[1:2] == ["take"] and len(sys.argv) == 5:
+        _take(sys.argv[2], sys.argv[3], Path(sys.argv[4]))
+    else:
+        sys.exit(f"usage: {sys.argv[0]} publish | wait-subscribed TOPIC=N... | take TOPIC TYPE OUT")

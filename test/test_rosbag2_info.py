@@ -1,0 +1,41 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""``ros2 bag info`` reads our recordings and reports what ``tactile-field info`` reports.
+
+The recordings are the two kinds users open first: a capture as ``tactile-field synth`` writes it
+and the demo's message tour (one message of every type the package speaks).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from pathlib import Path
+
+import pytest
+from ros2_support import run_bounded
+from rosbag2_support import info_figures, small_capture
+
+from nodes.cli import main as cli
+from nodes.demo import message_tour
+
+
+@pytest.fixture(scope="module")
+def recordings(tmp_path_factory) -> dict[str, Path]:
+    out = tmp_path_factory.mktemp("info")
+    with contextlib.redirect_stdout(io.StringIO()):
+        message_tour(out)
+    return {"capture": small_capture(out), "demo": out / "messages.mcap"}
+
+
+@pytest.mark.parametrize("kind", ["capture", "demo"])
+def test_ros2_bag_info_agrees_with_tactile_field_info(ros2, recordings, kind) -> None:
+    path = recordings[kind]
+    theirs = run_bounded(["ros2", "bag", "info", str(path)], ros2, 60)
+    assert theirs.returncode == 0, theirs.output
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        assert cli(["info", str(path)]) == 0
+    ours = info_figures(text.getvalue())
+    assert info_figures(theirs.output) == ours
+    assert len(ours.topics) >= (7 if kind == "capture" else 9) and ours.message_count > 0
