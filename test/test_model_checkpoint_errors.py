@@ -192,3 +192,13 @@ def test_train_cli_device_option_is_refused_in_one_line(tmp_path: Path, capsys: 
     err = capsys.readouterr().err.strip()
     assert code != 0 and "\n" not in err and "Traceback" not in err
     assert f"'{UNAVAILABLE_GPU}' is not a device of this machine; available: cpu" in err
+
+
+def test_rclpy_field_predictor_refuses_an_unavailable_device_in_one_line(ros2_install: dict[str, str]) -> None:
+    from ros2_support import run_bounded
+
+    done = run_bounded(["ros2", "run", "tactile_field_ros", "field_predictor", "--ros-args", "-p",
+                        "device:=quantum"], ros2_install, timeout_s=120)
+    assert done.returncode not in (0, None), done.output[-2000:]
+    assert "Traceback" not in done.output, done.output[-2000:]
+    assert "'quantum' is not a device of this machine; available: cpu" in done.output
