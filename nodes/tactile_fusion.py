@@ -8,8 +8,9 @@ Frames may arrive in any order; each is judged against a bounded window, as tf2'
 do, never against the newest frame stamp seen (one frame stamped in the future would then make
 every later frame look old): a frame older than the pose buffers hold is stale, one stamped more
 than ``max_future_s`` ahead of the newest pose is in the future; both are dropped and counted, and
-fusion goes on. A frame whose poses never become trustworthy (gap, lost tracking, not arrived
-within ``max_wait_s``) is dropped and counted too.
+fusion goes on. A lone pose that far ahead does not move the window until the next confirms it.
+A frame whose poses never become trustworthy (gap, lost tracking, not arrived within
+``max_wait_s``) is dropped and counted too.
 The field (paper eq. 5, voxelized on the normalized cube) is published latched every
 ``field_every_n_frames`` frames and once more at shutdown.
 """
@@ -63,8 +64,8 @@ class FusionParams:
     clock_offset_ns: int = param(0, "mocap clock minus sensor clock, ns", low=-10**12, high=10**12)
     max_wait_s: float = param(1.0, "drop a frame whose poses have not arrived within this time", low=0.0, high=60.0,
                               live=True)
-    max_future_s: float = param(1.0, "drop a frame stamped further than this ahead of the newest pose", low=0.0,
-                                high=60.0)
+    max_future_s: float = param(1.0, "drop a frame stamped further than this ahead of the newest pose (a lone pose "
+                                "that far ahead waits for the next to confirm it)", low=0.01, high=60.0)
     use_object_pose: bool = param(True, "track the object with mocap (else the object frame is the world)")
     skin_in_body: list[float] = param([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
                                "gelsight_skin pose in the sensor's rigid body: x y z qx qy qz qw")
@@ -92,7 +93,8 @@ class TactileFusionNode(Component):
             raise ValidationError(
                 f"parameter 'skin_in_body': expected 7 numbers x y z qx qy qz qw, got {p.skin_in_body}")
         self.body_from_skin = Pose(np.asarray(p.skin_in_body[:3], float), np.asarray(p.skin_in_body[3:], float))
-        buf = PoseBufferParams(max_gap_ns=int(p.max_pose_gap_s * 1e9), clock_offset_ns=p.clock_offset_ns)
+        buf = PoseBufferParams(max_gap_ns=int(p.max_pose_gap_s * 1e9), clock_offset_ns=p.clock_offset_ns,
+                               max_jump_ns=int(p.max_future_s * 1e9))
         self.sensor_poses = PoseBuffer(buf)
         self.object_poses = PoseBuffer(buf)
         self.sigma = sigma if sigma is not None else (load_density_grid(p.density_file) if p.density_file else None)

@@ -84,3 +84,34 @@ def test_oldest_and_newest_stamps_bound_the_window_on_the_sensor_clock():
     for t in (40, 10, 20, 30):
         buf.insert(sample(t, 0.0, 0.0))
     assert (buf.oldest_stamp(), buf.newest_stamp()) == (15 * MS, 35 * MS)
+
+
+def test_a_lone_sample_far_ahead_is_dropped_when_the_stream_goes_on():
+    buf = PoseBuffer(max_jump_ns=1000 * MS)
+    for t in range(0, 101, 10):
+        buf.insert(sample(t, t / 100.0, 0.0))
+    buf.insert(sample(10_000, 99.0, 0.0))  # a corrupted stamp, 10 s ahead
+    assert buf.newest_stamp() == 100 * MS  # held, not believed yet
+    for t in range(110, 201, 10):
+        buf.insert(sample(t, t / 100.0, 0.0))
+    assert buf.newest_stamp() == 200 * MS and buf.outliers == 1 and len(buf) == 21
+    np.testing.assert_allclose(buf.at(155 * MS).position, [1.55, 0, 0])
+
+
+def test_a_jump_that_the_next_sample_confirms_is_kept():
+    buf = PoseBuffer(max_jump_ns=1000 * MS)
+    for t in (0, 10, 20):
+        buf.insert(sample(t, 0.0, 0.0))
+    buf.insert(sample(5000, 1.0, 0.0))  # tracking resumed after 5 s
+    buf.insert(sample(5010, 2.0, 0.0))
+    assert buf.newest_stamp() == 5010 * MS and buf.outliers == 0 and len(buf) == 5
+    np.testing.assert_allclose(buf.at(5005 * MS).position, [1.5, 0, 0])
+
+
+def test_without_max_jump_every_sample_is_believed():
+    buf = PoseBuffer()
+    buf.insert(sample(0, 0.0, 0.0))
+    buf.insert(sample(10_000, 1.0, 0.0))
+    assert buf.newest_stamp() == 10_000 * MS and buf.outliers == 0
+    with pytest.raises(ValidationError, match="max_jump_ns"):
+        PoseBufferParams(max_jump_ns=-1)

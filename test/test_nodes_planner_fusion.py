@@ -21,7 +21,7 @@ def test_planner_node_plans_around_the_field_and_publishes_a_path() -> None:
     planner = PlannerNode(PlannerParams(tau=0.09, time_limit=0.5))
     host = LocalHost([planner], strict_cdr=True)
     paths: list[PlannedPath] = []
-    host.add_sink(type("S", (), {"wants": lambda s, t: t == "planner/path",
+    host.add_sink(type("S", (), {"wants": lambda s, t: t == "/planner/path",
                                  "write": lambda s, t, ty, st, p: paths.append(p), "close": lambda s: None})())
     host.add_source([("tactile/predicted_field", 0, RawMessage("sensor_msgs/msg/PointCloud2", registry.encode(grid)))])
     host.run()
@@ -125,3 +125,16 @@ def test_frames_waiting_for_poses_are_bounded() -> None:
         fusion.on_contacts(_frame(k))
     assert len(fusion._pending) == MAX_PENDING_FRAMES
     assert fusion.frames_dropped == {"no_pose_in_time": 5} and fusion._pending[0].stamp == 5
+
+
+def test_one_pose_stamped_in_the_future_does_not_move_the_window() -> None:
+    # Mocap arrives 30 ms late, contact frames 5 ms late, so each frame waits for the pose after it;
+    # one pose packet claims a stamp 10 s ahead.
+    poses = [(topic, t + 30 * MS, p) for topic, t, p in _pose_stream(0, 2000)]
+    poses.append(("mocap/gelsight/pose", 500 * MS, _sensor_pose(10_000 * MS, 99.0)))
+    stamps = [100 * MS * (k + 1) for k in range(19)]
+    frames = [("gelsight/contact_points", s + 5 * MS, _frame(s)) for s in stamps]
+    fusion, stats = _run_fusion(poses + frames)
+    assert fusion.frames_fused == 19 and not fusion.frames_dropped and stats.dropped_total == 0
+    assert fusion.sensor_poses.outliers == 1
+    np.testing.assert_allclose(fusion.cloud().points[:, 2], [s / 1e9 for s in stamps], atol=1e-6)

@@ -8,6 +8,11 @@ extrapolation: a stamp outside the buffered span gets no pose. A frame is also r
 neighbours are further apart than ``max_gap_ns`` (a dropout: interpolating across it would invent a
 path) or when either neighbour had lost tracking. ``clock_offset_ns`` is added to each query stamp
 to bring it onto the mocap clock (mocap_time = sensor_stamp + offset), for a camera whose stamps lag.
+
+With ``max_jump_ns`` set, one sample stamped that far past the newest is not believed on its own
+(a corrupted packet would otherwise move the buffer's end, and every consumer's window, seconds
+ahead): it is held until the next sample confirms the jump (tracking resumed after a pause) or
+continues from where the stream was (then it is dropped and counted in ``outliers``).
 """
 
 from __future__ import annotations
@@ -22,19 +27,26 @@ from tactile_field_ros.validation import ValidationError, check_stamp
 
 @dataclass(frozen=True)
 class PoseBufferParams:
-    """``max_gap_ns``: largest neighbour spacing interpolated across; ``max_length``: samples kept."""
+    """How a pose buffer trusts its samples (nanoseconds).
+
+    ``max_gap_ns``: largest neighbour spacing interpolated across; ``max_length``: samples kept;
+    ``max_jump_ns``: a lone sample further ahead of the newest is held for confirmation (0: off).
+    """
 
     max_gap_ns: int = 50_000_000
     clock_offset_ns: int = 0
     max_length: int = 10_000
+    max_jump_ns: int = 0
 
     def __post_init__(self) -> None:
-        for name in ("max_gap_ns", "clock_offset_ns", "max_length"):
+        for name in ("max_gap_ns", "clock_offset_ns", "max_length", "max_jump_ns"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int):
                 raise ValidationError(f"PoseBufferParams.{name}: expected an integer, got {value!r}")
         if self.max_gap_ns <= 0:
             raise ValidationError(f"PoseBufferParams.max_gap_ns: must be > 0, got {self.max_gap_ns}")
+        if self.max_jump_ns < 0:
+            raise ValidationError(f"PoseBufferParams.max_jump_ns: must be >= 0, got {self.max_jump_ns}")
         if self.max_length < 2:
             raise ValidationError(f"PoseBufferParams.max_length: must be >= 2, got {self.max_length}")
 
@@ -47,6 +59,8 @@ class PoseBuffer:
         self._stamps: list[int] = []
         self._samples: list[PoseSample] = []
         self.rejected: dict[str, int] = {"outside": 0, "gap": 0, "tracking_lost": 0}
+        self.outliers = 0
+        self._ahead: PoseSample | None = None  # a lone sample past max_jump_ns, awaiting confirmation
 
     def __len__(self) -> int:
         return len(self._stamps)
@@ -70,6 +84,22 @@ class PoseBuffer:
         """Add a sample (any order; a sample with an already buffered stamp replaces it)."""
         if not isinstance(sample, PoseSample):
             raise ValidationError(f"sample: expected a PoseSample, got {type(sample).__name__}")
+        jump = self.params.max_jump_ns
+        if jump and self._stamps and sample.stamp > self._stamps[-1] + jump:
+            held, self._ahead = self._ahead, sample
+            if held is not None and 0 < sample.stamp - held.stamp <= jump:  # two agree: the stream jumped
+                self._ahead = None
+                self._store(held)
+                self._store(sample)
+            elif held is not None:
+                self.outliers += 1
+            return
+        if self._ahead is not None:  # the stream went on where it was: the sample ahead was alone
+            self._ahead = None
+            self.outliers += 1
+        self._store(sample)
+
+    def _store(self, sample: PoseSample) -> None:
         i = bisect.bisect_left(self._stamps, sample.stamp)
         if i < len(self._stamps) and self._stamps[i] == sample.stamp:
             self._samples[i] = sample
