@@ -4,8 +4,10 @@
 
 Prints MB/s for write and read per chunk compression, next to a plain ``file.write`` of the
 same CDR bytes measured in the same run (the reference). Goal: write >= 200 MB/s and
->= 0.5x the plain write. Frames are a smooth synthetic scene plus sensor noise, so
-compression ratios are closer to a camera's than constant or random bytes would be.
+>= 0.5x the plain write, with the chunk and data-section CRCs on (the default). Each
+compression is also written without CRCs in the same run, so the CRC cost is printed as
+a ratio. Frames are a smooth synthetic scene plus sensor noise, so compression ratios are
+closer to a camera's than constant or random bytes would be.
 """
 
 from __future__ import annotations
@@ -47,9 +49,9 @@ def plain_write(path: Path, data: list[bytes]) -> float:
     return time.perf_counter() - t0
 
 
-def mcap_write(path: Path, data: list[bytes], compression: str) -> float:
+def mcap_write(path: Path, data: list[bytes], compression: str, crc: bool = True) -> float:
     t0 = time.perf_counter()
-    with McapRecorder(path, compression=compression, overwrite=True) as rec:
+    with McapRecorder(path, compression=compression, overwrite=True, crc=crc) as rec:
         rec.add_topic("/camera/color/image_raw", "sensor_msgs/msg/Image", "sensor")
         for i, d in enumerate(data):
             rec.write("/camera/color/image_raw", 1_000_000_000 + i * 33_333_333, d)
@@ -79,18 +81,21 @@ def main() -> None:
         plain = min(plain_write(tmpdir / "plain.bin", data) for _ in range(args.repeat))
         print(f"{args.frames} frames of 640x480 rgb8 ({len(data[0])} B CDR each), {mb:.1f} MB per run")
         print(f"plain file write (reference): {mb / plain:8.1f} MB/s")
-        cols = ("compression", "write MB/s", "x plain", "read MB/s", "size ratio")
-        print(f"{cols[0]:>11} | {cols[1]:>10} | {cols[2]:>7} | {cols[3]:>9} | {cols[4]:>10} | goal")
+        cols = ("compression", "CRCs", "write MB/s", "x plain", "x no-CRC", "read MB/s", "size ratio")
+        print(f"{cols[0]:>11} | {cols[1]:>4} | {cols[2]:>10} | {cols[3]:>7} | {cols[4]:>8} | {cols[5]:>9} | "
+              f"{cols[6]:>10} | goal")
         for comp in COMPRESSIONS:
-            path = tmpdir / f"bench_{comp}.mcap"
-            w = min(mcap_write(path, data, comp) for _ in range(args.repeat))
-            reads = [mcap_read(path) for _ in range(args.repeat)]
-            r = min(t for t, _ in reads)
-            assert reads[0][1] == total, "read back a different number of bytes"
-            ratio = os.path.getsize(path) / total
-            ok = mb / w >= 200 and (plain / w) >= 0.5
-            print(f"{comp:>11} | {mb / w:10.1f} | {plain / w:7.2f} | {mb / r:9.1f} | {ratio:10.3f} | "
-                  f"{'met' if ok else 'NOT met'}")
+            times = {}
+            for crc in (False, True):
+                path = tmpdir / f"bench_{comp}_{crc}.mcap"
+                times[crc] = w = min(mcap_write(path, data, comp, crc) for _ in range(args.repeat))
+                reads = [mcap_read(path) for _ in range(args.repeat)]
+                r = min(t for t, _ in reads)
+                assert reads[0][1] == total, "read back a different number of bytes"
+                ratio = os.path.getsize(path) / total
+                goal = ("met" if mb / w >= 200 and plain / w >= 0.5 else "NOT met") if crc else "(reference)"
+                print(f"{comp:>11} | {'on' if crc else 'off':>4} | {mb / w:10.1f} | {plain / w:7.2f} | "
+                      f"{times[False] / w:8.2f} | {mb / r:9.1f} | {ratio:10.3f} | {goal}")
         plain = min(plain_write(tmpdir / "plain.bin", data) for _ in range(args.repeat))
         print(f"plain file write again:       {mb / plain:8.1f} MB/s (drift check)")
 

@@ -4,9 +4,10 @@
 
 Why a module of its own: every byte count in a chunk (its uncompressed size, a zstd frame's
 content size, an lz4 frame's blocks) comes from the file and is untrusted. Decompression
-here produces at most the size the chunk header declares (plus one byte, to notice more), in
-steps of ``_STEP`` bytes, so a garbled header or a decompression bomb costs at most what the
-chunk claims, never what a frame inside it claims. A chunk whose CRC fails is refused,
+here produces at most the size the chunk header declares (plus one byte, to notice more),
+into buffers no larger than the compressed bytes can plausibly fill, so a garbled header
+or a decompression bomb costs at most what the chunk claims and what its data really
+expands to, never what a frame header inside it claims. A chunk whose CRC fails is refused,
 so corrupted payloads are never passed on; a CRC of 0 means "not computed" (MCAP spec).
 """
 
@@ -19,7 +20,9 @@ from mcap.records import Chunk
 from .errors import RecordingError
 from .lexer import CHUNK_FIXED_HEAD, whole_records_length
 
-_STEP = 1 << 20  # decompressed bytes asked for at a time
+_STEP = 1 << 20  # smallest decompression buffer grown to
+_LZ4_MAX_RATIO = 256  # lz4 cannot expand data more than ~255x: a bigger claim is grown to step by step
+_ZSTD_FIRST_RATIO = 64  # zstd can (zeros): past 64x the buffer is grown to step by step
 
 
 def chunk_data(chunk: Chunk, *, validate_crc: bool = True) -> bytes:
@@ -62,18 +65,20 @@ def _zstd(data: bytes, limit: int, partial: bool) -> bytes:
     if declared > limit:  # -1: the frame does not say
         raise RecordingError(f"chunk: zstd frame says {declared} bytes, chunk header says {limit}")
     pieces, got = [], 0
+    ask = _first_ask(limit, len(data), _ZSTD_FIRST_RATIO)
     try:
         with zstandard.ZstdDecompressor().stream_reader(data) as reader:
             while got <= limit:
-                piece = reader.read(min(_STEP, limit + 1 - got))
+                piece = reader.read(ask)  # allocates ``ask`` bytes: never more than the chunk may hold
                 if not piece:
                     break
                 pieces.append(piece)
                 got += len(piece)
+                ask = _next_ask(limit, got)
     except zstandard.ZstdError as exc:
         if not partial:
             raise RecordingError(f"chunk: corrupt zstd data ({exc})") from exc
-    return b"".join(pieces)
+    return pieces[0] if len(pieces) == 1 else b"".join(pieces)
 
 
 def _lz4(data: bytes, limit: int, partial: bool) -> bytes:
@@ -81,19 +86,34 @@ def _lz4(data: bytes, limit: int, partial: bool) -> bytes:
 
     decompressor = lz4.frame.LZ4FrameDecompressor()
     pieces, got = [], 0
+    ask = _first_ask(limit, len(data), _LZ4_MAX_RATIO)
     pending = data
     try:
-        while got <= limit:
-            piece = decompressor.decompress(pending, max_length=min(_STEP, limit + 1 - got))
+        while True:
+            piece = decompressor.decompress(pending, max_length=ask)  # allocates ``ask`` bytes
             pending = b""
             pieces.append(piece)
             got += len(piece)
-            if decompressor.eof or decompressor.needs_input:  # frame end, or all input used (cut-off frame)
+            if decompressor.eof or decompressor.needs_input or got > limit:  # frame end / all input used
                 break
+            ask = _next_ask(limit, got)
     except RuntimeError as exc:  # lz4.frame's error for corrupt frames
         if not partial:
             raise RecordingError(f"chunk: corrupt lz4 data ({exc})") from exc
-    return b"".join(pieces)
+    return pieces[0] if len(pieces) == 1 else b"".join(pieces)
+
+
+def _first_ask(limit: int, compressed: int, ratio: int) -> int:
+    """First output buffer: the whole chunk when that is plausible for its compressed size, else a step.
+
+    One call decompresses a normal chunk (no joins); a tiny frame claiming a huge chunk
+    grows its buffer step by step, so memory follows what it really expands to.
+    """
+    return min(limit + 1, max(_STEP, ratio * compressed))
+
+
+def _next_ask(limit: int, got: int) -> int:
+    return max(1, min(max(_STEP, got), limit + 1 - got))  # doubling: few calls, bounded waste
 
 
 def salvage_cut_chunk(body: bytes) -> tuple[Chunk, bytes]:

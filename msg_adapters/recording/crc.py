@@ -12,6 +12,11 @@ linear map over GF(2); the maps for n = 2^k are built once and applied per set b
 
 from __future__ import annotations
 
+import os
+import zlib
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+
 _POLYNOMIAL = 0xEDB88320  # reflected CRC-32 (zlib, MCAP)
 _MAX_LENGTH_BITS = 64  # MCAP lengths are uint64
 
@@ -58,3 +63,79 @@ def crc32_combine(crc_a: int, crc_b: int, length_b: int) -> int:
         length_b >>= 1
         k += 1
     return crc_a ^ crc_b
+
+
+_MIN_SEGMENT = 1 << 20  # below this, a thread costs more than it saves
+
+
+def crc32_of(pieces: Sequence[bytes | bytearray | memoryview]) -> int:
+    """CRC-32 of the concatenation of ``pieces`` (no copy)."""
+    crc = 0
+    for piece in pieces:
+        crc = zlib.crc32(piece, crc)
+    return crc
+
+
+class ParallelCrc:
+    """CRC-32 of big buffers on worker threads, so it overlaps compression and other CRC work.
+
+    Why: CRC-32 runs at about 1.5 GB/s per core, slower than copying a chunk into the page
+    cache; ``zlib.crc32`` releases the GIL, so splitting a chunk into segments hashed on
+    several cores (joined with :func:`crc32_combine`) and hashing while lz4/zstd compress
+    keep the integrity check from halving the recorder's write rate.
+    """
+
+    def __init__(self, workers: int | None = None) -> None:
+        self._workers = max(1, min(4, os.cpu_count() or 1) if workers is None else workers)
+        self._pool: ThreadPoolExecutor | None = None
+
+    def submit(self, pieces: Sequence[bytes | bytearray | memoryview], *, inline_share: bool = True
+               ) -> Callable[[], int]:
+        """Start hashing ``pieces``; returns a function giving the CRC (waits for the threads).
+
+        ``inline_share``: the caller's thread hashes one segment itself when it asks for the
+        result (set False when it has other work, e.g. compressing, to do meanwhile).
+        """
+        total = sum(len(p) for p in pieces)
+        parts = min(self._workers, total // _MIN_SEGMENT)
+        if parts <= 1:
+            return lambda: crc32_of(pieces)
+        if self._pool is None:
+            self._pool = ThreadPoolExecutor(self._workers, thread_name_prefix="mcap-crc")
+        segments = _split(pieces, -(-total // parts))
+        inline = segments.pop() if inline_share else None
+        futures = [(self._pool.submit(crc32_of, seg), sum(len(p) for p in seg)) for seg in segments]
+
+        def result() -> int:
+            tail = None if inline is None else (crc32_of(inline), sum(len(p) for p in inline))
+            crc = 0
+            for future, length in futures:
+                crc = crc32_combine(crc, future.result(), length)
+            if tail is not None:
+                crc = crc32_combine(crc, *tail)
+            return crc
+
+        return result
+
+    def close(self) -> None:
+        """Stop the worker threads."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+
+def _split(pieces: Sequence[bytes | bytearray | memoryview], size: int) -> list[list[memoryview]]:
+    """Consecutive segments of about ``size`` bytes, as views (big pieces are cut, never copied)."""
+    segments: list[list[memoryview]] = [[]]
+    room = size
+    for piece in pieces:
+        view = memoryview(piece).cast("B")
+        while len(view):
+            if room == 0:
+                segments.append([])
+                room = size
+            take = view[:room]
+            segments[-1].append(take)
+            room -= len(take)
+            view = view[len(take):]
+    return [s for s in segments if s]

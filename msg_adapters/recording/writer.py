@@ -42,7 +42,7 @@ from mcap.records import (
 
 from .. import typestore as ts
 from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, TopicRecord, bag_metadata_yaml
-from .crc import crc32_combine
+from .crc import ParallelCrc, crc32_combine, crc32_of
 from .lexer import MAGIC
 from .qos import dump_qos_profiles, resolve_qos
 
@@ -52,6 +52,7 @@ _AUTO_MIN_GAIN = 0.9  # keep compressing only if a probe shrinks the chunk below
 OBJECT_METADATA_NAME = "tactile_field_ros"
 LIBRARY = "tactile_field_ros msg_adapters.recording (mcap python records)"
 
+_INLINE_CRC_BYTES = 1 << 20  # bigger writes are hashed on the CRC threads
 _MSG_HEAD = struct.Struct("<BQHIQQ")
 _CHUNK_HEAD = struct.Struct("<BQQQQI")
 
@@ -100,6 +101,7 @@ class McapRecorder:
         self._crc = crc
         self._data_crc: int | None = 0 if crc else None  # running CRC of the data section; None once it ends
         self._bag_file_name = bag_file_name or self.path.name
+        self._crc_workers = ParallelCrc()
         self._file = open(self.path, "wb", buffering=0)  # noqa: SIM115 - closed in close()
         self._offset = 0
         self._closed = False
@@ -245,6 +247,7 @@ class McapRecorder:
         self._write_summary()
         self._closed = True
         self._file.close()
+        self._crc_workers.close()
 
     def __enter__(self) -> McapRecorder:
         return self
@@ -275,7 +278,7 @@ class McapRecorder:
         """Gather-write (one syscall per 512 pieces) so big payloads are never copied."""
         if self._data_crc is not None:
             if crc is None:
-                crc = _crc_of_pieces(pieces)
+                crc = crc32_of(pieces)
             self._data_crc = crc32_combine(self._data_crc, crc, sum(len(p) for p in pieces))
         fd = self._file.fileno()
         for i in range(0, len(pieces), 512):
@@ -289,10 +292,12 @@ class McapRecorder:
     def _add_to_data_crc(self, data: bytes | memoryview, crc: int | None) -> None:
         if self._data_crc is None:
             return
-        if crc is None:
+        if crc is None and len(data) < _INLINE_CRC_BYTES:
             self._data_crc = zlib.crc32(data, self._data_crc)
-        else:
-            self._data_crc = crc32_combine(self._data_crc, crc, len(data))
+            return
+        if crc is None:  # a compressed chunk: hashed on the CRC threads
+            crc = self._crc_workers.submit([data])()
+        self._data_crc = crc32_combine(self._data_crc, crc, len(data))
 
     def _chunk_mode(self) -> str:
         if self._compression != "auto":
@@ -326,16 +331,17 @@ class McapRecorder:
         mode = self._chunk_mode()
         if mode == "none":
             data = None  # written straight from the message pieces (no copy)
-            crc = _crc_of_pieces(self._pieces) if self._crc else 0
+            crc = self._crc_workers.submit(self._pieces)() if self._crc else 0
         else:
             raw = b"".join(self._pieces)
-            data = self._compress(raw)
+            pending_crc = self._crc_workers.submit([raw], inline_share=False) if self._crc else None
+            data = self._compress(raw)  # while the CRC threads hash ``raw``
             if self._compression == "auto" and mode == "lz4":
                 self._auto_use_lz4 = len(data) <= _AUTO_MIN_GAIN * raw_len
                 if not self._auto_use_lz4:
                     data, mode = raw, "none"
                     self._auto_countdown = _AUTO_PROBE_EVERY
-            crc = zlib.crc32(raw) if self._crc else 0
+            crc = pending_crc() if pending_crc is not None else 0
         comp = b"" if mode == "none" else mode.encode()
         data_len = raw_len if data is None else len(data)
         body_len = 8 + 8 + 8 + 4 + 4 + len(comp) + 8 + data_len
@@ -402,13 +408,6 @@ class McapRecorder:
         self._write_record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
                                   summary_crc=crc))
         self._write(MAGIC)
-
-
-def _crc_of_pieces(pieces: list) -> int:
-    crc = 0
-    for piece in pieces:
-        crc = zlib.crc32(piece, crc)
-    return crc
 
 
 def _compressor(compression: str, zstd_level: int):
