@@ -15,6 +15,7 @@ import tracemalloc
 from pathlib import Path
 
 import pytest
+from natnet_mutation import mutate
 
 from tactile_field_ros.sensors.natnet import (
     NatNetAnalogDevice,
@@ -30,7 +31,6 @@ MUTATED_PACKETS = 20_000
 TIME_LIMIT_S = 20.0
 SLOWEST_PACKET_S = 0.25
 PEAK_MEMORY_BYTES = 4 * 2**20
-INTERESTING_INT32 = (-1, -2, -(2**31), 2**31 - 1, 2**30, 0x10000, 0xFFFF, 0, 1, 7)
 
 
 def _with_devices() -> bytes:
@@ -48,32 +48,6 @@ def _seed_packets(external_dir: Path) -> list[bytes]:
     return [p.read_bytes() for p in captures] + [_with_devices()]
 
 
-def _mutate(packet: bytes, rng: random.Random) -> bytes:
-    data = bytearray(packet)
-    for _ in range(rng.randint(1, 4)):
-        op = rng.randrange(6)
-        if op == 0 and data:  # flip a bit
-            i = rng.randrange(len(data))
-            data[i] ^= 1 << rng.randrange(8)
-        elif op == 1 and len(data) >= 8:  # a count-like int32 where one may be
-            i = rng.randrange(4, len(data) - 3)
-            struct.pack_into("<i", data, i, rng.choice(INTERESTING_INT32))
-        elif op == 2 and data:  # cut off
-            del data[rng.randrange(len(data)):]
-        elif op == 3:  # insert random bytes
-            i = rng.randrange(len(data) + 1)
-            data[i:i] = rng.randbytes(rng.randint(1, 16))
-        elif op == 4 and len(data) > 1:  # delete a slice
-            i = rng.randrange(len(data))
-            del data[i:i + rng.randint(1, 16)]
-        elif op == 5 and data:  # repeat a slice
-            i = rng.randrange(len(data))
-            data[i:i] = data[i:i + rng.randint(1, 64)]
-    if len(data) >= 4 and rng.random() < 0.9:  # keep the header consistent so the payload gets parsed
-        struct.pack_into("<HH", data, 0, 7, min(len(data) - 4, 0xFFFF))
-    return bytes(data)
-
-
 def test_only_natnet_error_leaves_the_decoder_in_bounded_time_and_memory(external_dir: Path) -> None:
     seeds = _seed_packets(external_dir)
     frames = [p for p in seeds if p[:2] == b"\x07\x00"]  # mutated most often: they reach every list
@@ -85,7 +59,7 @@ def test_only_natnet_error_leaves_the_decoder_in_bounded_time_and_memory(externa
     start = time.perf_counter()
     try:
         for k in range(MUTATED_PACKETS):
-            packet = _mutate(rng.choice(frames if rng.random() < 0.75 else seeds), rng)
+            packet = mutate(rng.choice(frames if rng.random() < 0.75 else seeds), rng)
             tracemalloc.reset_peak()
             base = tracemalloc.get_traced_memory()[0]
             t0 = time.perf_counter()

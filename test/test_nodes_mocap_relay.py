@@ -5,11 +5,13 @@
 from __future__ import annotations
 
 import json
+import random
 import socket
 import time
 
 import numpy as np
 import pytest
+from natnet_mutation import mutate
 
 from msg_adapters import registry
 from msg_adapters.convert.stamps import MAX_STAMP_NS
@@ -55,7 +57,7 @@ def test_motive_capture_is_relayed_with_its_pose_and_stamp(external_dir) -> None
     relay.handle_packet(b"\x07\x00\x10\x00truncated", receive_ns=0)  # a broken frame: counted, dropped
     host.run()
     host.close()
-    poses = [p for t, _, _, p in sink.items if t == "mocap/gelsight/pose"]
+    poses = [p for t, _, _, p in sink.items if t == "/mocap/gelsight/pose"]
     assert len(poses) == 1
     q = np.asarray(body["orientation_xyzw"])
     assert Pose(np.asarray(body["position"]), q / np.linalg.norm(q)).approx_equal(poses[0].pose, atol=1e-6)
@@ -87,7 +89,7 @@ def test_simulated_stream_over_loopback_udp_reaches_the_pose_topics() -> None:
             tx.sendto(pkt, ("127.0.0.1", port))
     host.run(until_ns=10_000_000)
     host.close()
-    gel = [p for t, _, _, p in sink.items if t == "mocap/gelsight/pose"]
+    gel = [p for t, _, _, p in sink.items if t == "/mocap/gelsight/pose"]
     lost = int((~stream.valid[1]).sum())
     assert len(gel) == len(packets) - lost and relay.counts["frames"] == len(packets)
     stamps = [p.stamp for p in gel]
@@ -124,7 +126,7 @@ def test_frames_with_unusable_natnet_timestamps_over_udp_are_dropped_and_counted
             tx.sendto(_gelsight_frame(1.0 + k, 2 * k + 1), ("127.0.0.1", port))
     stats = host.run(until_ns=20_000_000)
     host.close()
-    stamps = [p.stamp for t, _, _, p in sink.items if t == "mocap/gelsight/pose"]
+    stamps = [p.stamp for t, _, _, p in sink.items if t == "/mocap/gelsight/pose"]
     assert stamps == [(1 + k) * 10**9 for k in range(len(BAD_TIMESTAMPS))]
     assert relay.counts["bad_stamp"] == len(BAD_TIMESTAMPS) and relay.counts["frames"] == 2 * len(BAD_TIMESTAMPS)
     assert not stats.dropped  # refused by the relay itself, never an exception out of its timer
@@ -165,3 +167,20 @@ def test_rclpy_relay_survives_a_nan_timestamp_over_udp(ros2_install: dict[str, s
     assert alive, f"mocap_relay died after a NaN timestamp:\n{log.output[-3000:]}"
     assert "frame_id: world" in got.output and "sec: 7" in got.output, got.output[-2000:]
     assert "NatNet timestamp nan s is not a finite number" in log.output
+
+
+def test_mutated_motive_captures_never_raise_out_of_the_relay(external_dir) -> None:
+    captures = [p.read_bytes() for p in sorted((external_dir / "natnet").rglob("*.bin"))]
+    frames = [c for c in captures if c[:2] == b"\x07\x00"]
+    relay = MocapRelayNode(MocapRelayParams(stamp_source="natnet", bodies=[f"{i}:body{i}" for i in range(1, 9)]))
+    host = LocalHost([relay])
+    rng = random.Random(7)
+    n = 5000
+    for _ in range(n):
+        relay.handle_packet(mutate(rng.choice(frames), rng), receive_ns=0)  # any exception fails the test
+    stats = host.run()
+    host.close()
+    c = relay.counts
+    per_packet = c["short"] + c["undecodable"] + c["frames"] + sum(v for k, v in c.items() if k.startswith("message_"))
+    assert per_packet == n and c["frames"] > 100 and c["undecodable"] > 1000
+    assert not stats.dropped and stats.published["/tf"] > 0
