@@ -1,6 +1,10 @@
 # Copyright 2026 The tactile_field_ros Authors
 # SPDX-License-Identifier: Apache-2.0
-"""ament_python build of tactile_field_ros: node executables go to lib/<pkg>, launch and params to share/<pkg>."""
+"""ament_python build of tactile_field_ros: executables to lib/<pkg>, data files to share/<pkg>.
+
+Launch files, parameter files and the viewer configs (rviz/, foxglove/) go to share/<pkg>, where
+nodes/share.py finds them through the ament index.
+"""
 
 from glob import glob
 
@@ -33,6 +37,8 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
         ("share/" + PACKAGE + "/launch", glob("launch/*launch.py")),
         ("share/" + PACKAGE + "/params", glob("params/*.yaml")),
+        ("share/" + PACKAGE + "/rviz", glob("rviz/*.rviz")),
+        ("share/" + PACKAGE + "/foxglove", glob("foxglove/*.json")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

@@ -2,27 +2,61 @@
 # SPDX-License-Identifier: Apache-2.0
 """Replay a capture recording into the fusion graph: ``ros2 bag play`` + gelsight + tactile_fusion.
 
-``ros2 launch tactile_field_ros replay.launch.py bag:=capture.mcap``. The gelsight node listens to
-``gelsight/image_raw`` from the bag (parameter ``source: topic``).
+``ros2 launch tactile_field_ros replay.launch.py bag:=capture.mcap calibration:=gelsight.safetensors
+density:=object_density.npz``. The gelsight node estimates pressure for ``gelsight/image_raw`` from the
+bag (parameter ``source: topic``), tactile_fusion publishes the field on ``tactile/field`` (latched).
+``calibration`` and ``density``, when given, replace the parameter file's ``calibration_file`` and
+``density_file``; a node whose file does not exist stops at start with one line naming it.
 """
 
 import os
 
 from ament_index_python.packages import get_package_share_directory
-from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, ExecuteProcess
+from launch import LaunchContext, LaunchDescription
+from launch.actions import DeclareLaunchArgument, ExecuteProcess, IncludeLaunchDescription, OpaqueFunction
+from launch.launch_description_sources import PythonLaunchDescriptionSource
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+PACKAGE = "tactile_field_ros"
+
+#: Launch argument -> (node, parameter) it sets when not empty.
+FILE_ARGUMENTS = {
+    "calibration": ("gelsight", "calibration_file"),
+    "density": ("tactile_fusion", "density_file"),
+}
+
+
+def _nodes(context: LaunchContext) -> list[Node]:
+    """The gelsight and tactile_fusion nodes with the parameter file and the file arguments given."""
+    params = LaunchConfiguration("params").perform(context)
+    overrides: dict[str, dict[str, str]] = {"gelsight": {}, "tactile_fusion": {}}
+    for argument, (node, parameter) in FILE_ARGUMENTS.items():
+        value = LaunchConfiguration(argument).perform(context)
+        if value:
+            overrides[node][parameter] = os.path.abspath(value)
+    return [Node(package=PACKAGE, executable=name, name=name, parameters=[params, extra], output="screen")
+            for name, extra in overrides.items()]
+
 
 def generate_launch_description() -> LaunchDescription:
-    """ros2 bag play of the recording plus the nodes that consume it."""
-    default = os.path.join(get_package_share_directory("tactile_field_ros"), "params", "replay.yaml")
-    params = LaunchConfiguration("params")
+    """ros2 bag play of the recording, the nodes that consume it and the viewers."""
+    share = get_package_share_directory(PACKAGE)
     return LaunchDescription([
-        DeclareLaunchArgument("bag", description="MCAP recording to play"),
-        DeclareLaunchArgument("params", default_value=default, description="ROS 2 parameter YAML"),
-        ExecuteProcess(cmd=["ros2", "bag", "play", LaunchConfiguration("bag")], output="screen"),
-        Node(package="tactile_field_ros", executable="gelsight", name="gelsight", parameters=[params]),
-        Node(package="tactile_field_ros", executable="tactile_fusion", name="tactile_fusion", parameters=[params]),
+        DeclareLaunchArgument("bag", description="MCAP recording (or rosbag2 directory) to play"),
+        DeclareLaunchArgument("params", default_value=os.path.join(share, "params", "replay.yaml"),
+                              description="ROS 2 parameter YAML"),
+        DeclareLaunchArgument("calibration", default_value="",
+                              description="GelSight calibration (tactile-field calibrate-gelsight); "
+                                          "empty: the parameter file's calibration_file"),
+        DeclareLaunchArgument("density", default_value="",
+                              description="geometry density grid .npz; empty: the parameter file's density_file"),
+        DeclareLaunchArgument("rate", default_value="1.0", description="ros2 bag play rate"),
+        DeclareLaunchArgument("rviz", default_value="false", description="start RViz 2 with the package's config"),
+        OpaqueFunction(function=_nodes),
+        ExecuteProcess(cmd=["ros2", "bag", "play", LaunchConfiguration("bag"), "--rate", LaunchConfiguration("rate")],
+                       output="screen"),
+        IncludeLaunchDescription(
+            PythonLaunchDescriptionSource(os.path.join(share, "launch", "viewers.launch.py")),
+            launch_arguments={"rviz": LaunchConfiguration("rviz")}.items()),
     ])

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from nodes.share import model_weights_dir
 from tactile_field_ros.evaluation import metrics_over_taus
 from tactile_field_ros.evaluation.report import (
     EVAL_TAUS,
@@ -41,7 +42,7 @@ from tactile_field_ros.evaluation.report import (
 )
 from tactile_field_ros.types import ValidationError
 
-WEIGHTS_DIR = Path(__file__).resolve().parents[1] / "tactile_field_ros" / "model" / "weights"
+WEIGHTS_DIR = model_weights_dir()
 DEFAULT_OURS = WEIGHTS_DIR / "tiny_tactile"
 DEFAULT_BASELINE = WEIGHTS_DIR / "tiny_photometric_only"
 METHODS = ("ours", "photometric_only", "gt_occupancy")

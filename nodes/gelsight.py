@@ -11,6 +11,7 @@ itself (OpenCV), publishes the image and processes it. The estimator is the clas
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -40,20 +41,39 @@ class GelSightParams:
     rate_hz: float = param(mini.FRAME_RATE_HZ, "frame rate when reading the device", low=0.1, high=200.0)
 
 
+#: How each estimator's file is made, and how the replay launch sets it (for the start-up refusal).
+ESTIMATOR_FILES = {
+    "classical": ("calibration_file", "build one with `tactile-field calibrate-gelsight`; "
+                                      "replay.launch.py takes calibration:=FILE"),
+    "learned": ("weights_file", "train one with `tactile-field train-pressure`"),
+}
+
+
+def estimator_file(params: GelSightParams) -> str:
+    """The configured estimator's file, refused in one line naming the parameter when unset or absent.
+
+    Checked before loading so the node stops at start with the parameter to fix, not with a loader's
+    traceback; a path is resolved against the node's working directory (the launch's).
+    """
+    name, remedy = ESTIMATOR_FILES[params.estimator]
+    value = getattr(params, name)
+    if not value:
+        raise ValidationError(f"parameter '{name}': required by the {params.estimator} estimator ({remedy})")
+    if not Path(value).is_file():
+        raise ValidationError(f"parameter '{name}': file not found: {Path(value).resolve()} ({remedy})")
+    return value
+
+
 def make_estimator(params: GelSightParams) -> Any:
     """The configured estimator, or a clear error naming the missing file parameter."""
+    path = estimator_file(params)
     if params.estimator == "classical":
-        if not params.calibration_file:
-            raise ValidationError("parameter 'calibration_file': required by the classical estimator "
-                                  "(build one with `tactile-field calibrate-gelsight`)")
         from tactile_field_ros.sensors.classical import ClassicalPressureEstimator
 
-        return ClassicalPressureEstimator.from_file(params.calibration_file)
-    if not params.weights_file:
-        raise ValidationError("parameter 'weights_file': required by the learned estimator")
+        return ClassicalPressureEstimator.from_file(path)
     from tactile_field_ros.sensors.learned import LearnedPressureEstimator
 
-    return LearnedPressureEstimator.from_file(params.weights_file)
+    return LearnedPressureEstimator.from_file(path)
 
 
 class GelSightNode(Component):

@@ -21,6 +21,7 @@ import bisect
 import collections
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -31,6 +32,7 @@ from tactile_field_ros.fusion import (
     DEFAULT_EPS,
     DEFAULT_K,
     DEFAULT_RADIUS,
+    DensityGrid,
     GroundTruthField,
     PoseBuffer,
     PoseBufferParams,
@@ -74,6 +76,18 @@ class FusionParams:
     object_frame: str = param("object", "frame of the fused cloud and field")
 
 
+def load_density_file(path: str) -> DensityGrid:
+    """The ``density_file`` parameter's grid, refused in one line naming the parameter when absent.
+
+    Checked at start so the node stops with the parameter to fix (the replay launch sets it with
+    density:=FILE) instead of a loader's error that does not say which setting was wrong.
+    """
+    if not Path(path).is_file():
+        raise ValidationError(f"parameter 'density_file': file not found: {Path(path).resolve()} "
+                              "(a density grid .npz, see fusion.density; replay.launch.py takes density:=FILE)")
+    return load_density_grid(path)
+
+
 class TactileFusionNode(Component):
     """See the module docstring."""
 
@@ -97,7 +111,7 @@ class TactileFusionNode(Component):
                                max_jump_ns=int(p.max_future_s * 1e9))
         self.sensor_poses = PoseBuffer(buf)
         self.object_poses = PoseBuffer(buf)
-        self.sigma = sigma if sigma is not None else (load_density_grid(p.density_file) if p.density_file else None)
+        self.sigma = sigma if sigma is not None else (load_density_file(p.density_file) if p.density_file else None)
         self.bbox = bbox
         self._pending: list[TactileCloud] = []  # waiting for poses, sorted by stamp
         self._points: list[np.ndarray] = []

@@ -26,4 +26,5 @@ tactile_fusion:
     grid_size: 100
     density_file: object_density.npz
     max_pose_gap_s: 0.05
+    field_every_n_frames: 25   # republish the latched field once a second of GelSight (viewers, late subscribers)
     use_object_pose: true

@@ -10,3 +10,4 @@ tactile_fusion:
     grid_size: 100
     density_file: object_density.npz
     max_pose_gap_s: 0.05
+    field_every_n_frames: 25   # republish the latched field once a second of GelSight (viewers, late subscribers)

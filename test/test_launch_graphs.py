@@ -1,0 +1,107 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""The launch files and installed data under real ROS 2, from a ``colcon build`` install.
+
+The launch tests live in ``test/launch/*_launch_test.py``, which pytest does not collect: upstream
+Jazzy's launch_testing pytest plugin aborts pytest 9, so ``pytest.ini`` keeps that plugin out and these
+tests run each file with the ``launch_test`` command (launch_testing's own runner, the same on every
+Jazzy) in a bounded subprocess. The inputs are made by the installed ``tactile-field`` tool, as a user
+on a workstation makes them: a small synthetic capture, a GelSight calibration from simulated ball
+presses, and the object's density grid.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ros2_support import Finished, RosProcess, run_bounded
+
+LAUNCH_TESTS = Path(__file__).resolve().parent / "launch"
+#: Small enough to make in seconds, with enough GelSight contact frames for a field.
+SYNTH_ARGS = ["--objects", "1", "--kind", "plant", "--seed", "1", "--views", "3", "--gelsight-frames", "150",
+              "--width", "64", "--height", "48", "--no-sheet"]
+#: The installed tool, as a workstation runs it after ``source install/setup.bash``.
+TOOL = ["ros2", "run", "tactile_field_ros", "tactile-field"]
+#: File names params/replay.yaml gives (resolved against the working directory).
+CALIBRATION = "gelsight_calibration.safetensors"
+DENSITY = "object_density.npz"
+
+
+def write_density_grid(recording: Path, out: Path, cells: int = 64) -> Path:
+    """The synthetic object's density sampled on a grid over its box: what a NeRF export would give."""
+    from nodes.fuse import recording_metadata, synthetic_density
+    from tactile_field_ros.fusion import DensityGrid, save_density_grid
+
+    sigma, (lo, hi) = synthetic_density(recording_metadata(recording), 100)
+    axes = [lo[a] + (np.arange(cells) + 0.5) * (hi[a] - lo[a]) / cells for a in range(3)]
+    points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    density = sigma(points).reshape(cells, cells, cells).astype(np.float32)
+    return save_density_grid(out, DensityGrid(density, lo, hi))
+
+
+def _checked(result: Finished, what: str) -> Finished:
+    assert result.returncode == 0, f"{what} exited {result.returncode}:\n{result.output[-6000:]}"
+    return result
+
+
+@pytest.fixture(scope="module")
+def capture_inputs(ros2_install: dict[str, str], tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A folder with ``capture.mcap``, the calibration and the density grid under replay.yaml's names."""
+    inputs = tmp_path_factory.mktemp("capture_inputs")
+    _checked(run_bounded([*TOOL, "synth", *SYNTH_ARGS, "--out", str(inputs / "synth")], ros2_install,
+                         timeout_s=180), "tactile-field synth")
+    shutil.move(next((inputs / "synth").glob("*.mcap")), inputs / "capture.mcap")
+    _checked(run_bounded([*TOOL, "calibrate-gelsight", "--synthetic-ball", str(inputs / "ball.mcap"),
+                          "--out", str(inputs / CALIBRATION)], ros2_install, timeout_s=120),
+             "tactile-field calibrate-gelsight")
+    write_density_grid(inputs / "capture.mcap", inputs / DENSITY)
+    return inputs
+
+
+def run_launch_test(name: str, env: dict[str, str], inputs: Path, timeout_s: float) -> Finished:
+    """``launch_test test/launch/<name>`` with the install's environment; its result, checked."""
+    launch_test = shutil.which("launch_test", path=env["PATH"])
+    assert launch_test, "the launch_test command is not on the ROS 2 PATH"
+    result = run_bounded([launch_test, str(LAUNCH_TESTS / name)], dict(env, TACTILE_LAUNCH_INPUTS=str(inputs)),
+                         timeout_s=timeout_s, cwd=inputs)
+    return _checked(result, f"launch_test {name}")
+
+
+def test_installed_replay_runs_with_its_default_params(ros2_install: dict[str, str], capture_inputs: Path) -> None:
+    """``tactile-field replay`` from the install finds params/replay.yaml in the package's share directory."""
+    result = _checked(run_bounded([*TOOL, "replay", "capture.mcap", "--quiet"], ros2_install,
+                                  timeout_s=180, cwd=capture_inputs), "tactile-field replay")
+    assert "nodes: gelsight, tactile_fusion" in result.output
+    assert re.search(r"published /?tactile/field: [1-9]", result.output), result.output
+
+
+def test_replay_launch_fuses_a_synthetic_capture(ros2_install: dict[str, str], capture_inputs: Path) -> None:
+    """replay.launch.py with bag, calibration and density arguments: a fused field on tactile/field."""
+    result = run_launch_test("replay_launch_test.py", ros2_install, capture_inputs, timeout_s=240)
+    assert "TestReplayFusesAField" in result.output or "test_fused_field" in result.output
+
+
+@pytest.mark.parametrize(("argument", "parameter"), [("calibration", "calibration_file"),
+                                                      ("density", "density_file")])
+def test_replay_launch_names_a_missing_file(ros2_install: dict[str, str], capture_inputs: Path, tmp_path: Path,
+                                            argument: str, parameter: str) -> None:
+    """A calibration or density file that does not exist stops its node with one line naming the parameter."""
+    missing = tmp_path / f"no_such_{argument}"
+    cmd = ["ros2", "launch", "tactile_field_ros", "replay.launch.py", f"bag:={capture_inputs / 'capture.mcap'}",
+           f"calibration:={capture_inputs / CALIBRATION}", f"density:={capture_inputs / DENSITY}",
+           f"{argument}:={missing}"]
+    line = f"parameter '{parameter}': file not found: {missing}"
+    with RosProcess(cmd, ros2_install, cwd=tmp_path) as proc:
+        found = proc.wait_for_output(line, timeout_s=90)
+        result = proc.stop()
+    assert found, result.output[-6000:]
+    assert "Traceback" not in result.output, result.output[-6000:]
+
+
+def test_inference_launch_publishes_a_latched_field_and_a_path(ros2_install: dict[str, str], tmp_path: Path) -> None:
+    """inference.launch.py on the synthetic camera: a field (also to a late subscriber) and a nav_msgs/Path."""
+    run_launch_test("inference_launch_test.py", ros2_install, tmp_path, timeout_s=300)
