@@ -12,18 +12,18 @@ evaluates it (view-aligned); otherwise in the network's canonical frame (frame `
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from nodes.component import Component, In, Out, param
 from nodes.rclpy_host import run_component
+from nodes.share import model_weights_dir
 from tactile_field_ros.types import CameraIntrinsics, ImageFrame, PoseSample, VoxelGrid
 from tactile_field_ros.validation import ValidationError
 
 #: The trained tiny checkpoint shipped with the package.
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[1] / "tactile_field_ros" / "model" / "weights" / "tiny_tactile"
+DEFAULT_CHECKPOINT = model_weights_dir() / "tiny_tactile"
 VIEW_FRAME = "tactile_field_view"
 
 

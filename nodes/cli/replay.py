@@ -5,12 +5,12 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from nodes.cli._graph_cli import add_graph_options, print_graph_run, selected_nodes
 from nodes.graph_runner import run_graph
+from nodes.share import share_path
 
-DEFAULT_PARAMS = Path(__file__).resolve().parents[2] / "params" / "replay.yaml"
+DEFAULT_PARAMS = share_path("params", "replay.yaml")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
