@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -24,7 +25,7 @@ from nodes.gelsight import GelSightNode, GelSightParams
 from nodes.graph_runner import run_graph
 from nodes.local_host import HostStats
 from nodes.tactile_fusion import FusionParams, TactileFusionNode
-from tactile_field_ros.field_io import save_field
+from tactile_field_ros.field_io import field_file_path, save_field
 from tactile_field_ros.fusion import GroundTruthField, load_density_grid, unit_cube_transform
 from tactile_field_ros.validation import ValidationError
 
@@ -110,17 +111,47 @@ def fuse_recording(
     return FuseResult(fusion.result, fusion, gel, run.stats, meta)
 
 
-def save_fused_field(result: FuseResult, out: str | os.PathLike[str], *, picture: bool = True) -> Path:
-    """Write the field file (normalized grid + transform + object metadata) and a PNG next to it."""
-    out = Path(out)
+def fused_field_outputs(out: str | os.PathLike[str], *, picture: bool = True) -> list[Path]:
+    """The files :func:`save_fused_field` writes for ``out``: the field file, and its PNG."""
+    path = field_file_path(out)
+    return [path, path.with_suffix(".png")] if picture else [path]
+
+
+def refuse_existing_outputs(out: str | os.PathLike[str], *, picture: bool = True) -> None:
+    """FileExistsError naming the first output of ``out`` that exists (checked before fusing)."""
+    for path in fused_field_outputs(out, picture=picture):
+        if path.exists():
+            raise FileExistsError(f"out: {path} exists (use --force to replace it)")
+
+
+def save_fused_field(result: FuseResult, out: str | os.PathLike[str], *, picture: bool = True,
+                     overwrite: bool = True) -> Path:
+    """Write the field file (normalized grid + transform + object metadata) and a PNG next to it.
+
+    Both are written into a temporary folder beside ``out`` and renamed into place only when
+    both are complete, so a failure leaves no partial file and no temporary file behind.
+    ``overwrite=False`` refuses outputs that exist.
+    """
+    outputs = fused_field_outputs(out, picture=picture)
+    if not overwrite:
+        refuse_existing_outputs(out, picture=picture)
+    for path in outputs:
+        if path.is_dir():
+            raise FileExistsError(f"out: {path} is a directory")
     meta = {**result.field.metadata, "frames_fused": result.fusion.frames_fused,
             "frames_dropped": dict(result.fusion.frames_dropped)}
     for key in ("name", "kind", "design", "seed", "bbox_min_m", "bbox_max_m"):
         if key in result.metadata:
             meta[key] = result.metadata[key]
-    path = save_field(out, result.field.grid, meta)
-    if picture:
-        from tactile_field_ros.evaluation.plots import plot_field
+    folder = outputs[0].parent
+    folder.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=folder, prefix=f".{outputs[0].name}.") as tmp:
+        staged = [Path(tmp) / p.name for p in outputs]
+        save_field(staged[0], result.field.grid, meta)
+        if picture:
+            from tactile_field_ros.evaluation.plots import plot_field
 
-        plot_field(result.field.grid, path.with_suffix(".png"), title=f"S(x): {meta.get('name', path.stem)}")
-    return path
+            plot_field(result.field.grid, staged[1], title=f"S(x): {meta.get('name', outputs[0].stem)}")
+        for source, target in zip(staged, outputs, strict=True):
+            os.replace(source, target)
+    return outputs[0]

@@ -23,11 +23,17 @@ from tactile_field_ros.validation import ValidationError
 FIELD_FORMAT = "tactile_field_ros.field/1"
 
 
-def save_field(path: str | os.PathLike[str], grid: VoxelGrid, metadata: dict[str, Any] | None = None) -> Path:
-    """Write ``grid`` and JSON-serializable ``metadata`` atomically (temp file, then rename)."""
+def field_file_path(path: str | os.PathLike[str]) -> Path:
+    """The file :func:`save_field` writes for ``path``: ``.npz`` appended unless it is the suffix."""
     path = Path(path)
     if path.suffix != ".npz":
         path = path.with_suffix(path.suffix + ".npz") if path.suffix else path.with_suffix(".npz")
+    return path
+
+
+def save_field(path: str | os.PathLike[str], grid: VoxelGrid, metadata: dict[str, Any] | None = None) -> Path:
+    """Write ``grid`` and JSON-serializable ``metadata`` atomically (temp file, then rename)."""
+    path = field_file_path(path)
     meta = dict(metadata or {})
     meta.update(format=FIELD_FORMAT, frame_id=grid.frame_id, stamp=grid.stamp)
     try:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from nodes.fuse import fuse_recording, save_fused_field
+from nodes.fuse import fuse_recording, refuse_existing_outputs, save_fused_field
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -22,16 +22,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--weights", help="learned estimator weights (.safetensors)")
     p.add_argument("--density", help="geometry density grid (.npz); default: the synthetic object of the recording")
     p.add_argument("--grid", type=int, default=100, help="voxels per axis (default 100)")
+    p.add_argument("--force", action="store_true", help="replace the field file and PNG if they exist")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Fuse, save, report."""
+    """Fuse, save, report; existing outputs are refused before any work unless --force."""
+    if not args.force:
+        refuse_existing_outputs(args.out)
     result = fuse_recording(args.recording, calibration=args.calibration, estimator=args.estimator,
                             weights=args.weights, density_file=args.density, grid_size=args.grid,
                             progress=not args.quiet)
-    path = save_fused_field(result, args.out)
+    path = save_fused_field(result, args.out, overwrite=args.force)
     values = result.field.grid.values
     print(f"fused {result.fusion.frames_fused} contact frames ({sum(result.fusion.frames_dropped.values())} "
           f"dropped) into a {'x'.join(map(str, values.shape))} field: max {values.max():.3f}, "
