@@ -30,6 +30,9 @@ class PlannerParams:
     goal: list[float] = param([1.5, 0.0, 0.0], "goal x y z in the field's frame (a planner/goal message overrides)")
     time_limit: float = param(1.0, "planning budget, seconds", low=0.01, high=600.0, live=True)
     seed: int = param(0, "random seed of the planner", low=0, high=2**31 - 1, live=True)
+    max_iterations: int = param(0, "RRT* iterations per plan (0: until time_limit); with a budget that ends the "
+                                "search before time_limit, a seed gives the same path on any host and load",
+                                low=0, high=10**9, live=True)
     mode: str = param("threshold", "threshold (the paper's RRT*) or cost_aware", choices=("threshold", "cost_aware"),
                       live=True)
     lam: float = param(3.0, "cost_aware: weight of the integrated field against length", low=0.0, high=1e6, live=True)
@@ -74,12 +77,14 @@ class PlannerNode(Component):
             return
         p = self.params
         start = np.asarray(p.start, float)
+        budget = {"max_iterations": p.max_iterations} if p.max_iterations else {}
         try:
             if p.mode == "threshold":
-                points = plan_path(self._field, p.tau, start, self._goal, time_limit=p.time_limit, seed=p.seed)
+                points = plan_path(self._field, p.tau, start, self._goal, time_limit=p.time_limit, seed=p.seed,
+                                   **budget)
             else:
                 points = plan_path_cost_aware(self._field, p.lam, p.tau_max, start, self._goal,
-                                              time_limit=p.time_limit, seed=p.seed)
+                                              time_limit=p.time_limit, seed=p.seed, **budget)
         except NoPathFoundError as exc:
             self.failures += 1
             self.log.warning("no path: %s", exc)

@@ -8,8 +8,8 @@ figures side by side, and the files a replay graph needs.
 Run as a script it is a small rclpy process of the test's own, in the test's ROS environment:
 ``publish`` offers one topic per port QoS class of the package with exactly the profiles the rclpy
 host gives those classes (so what rosbag2 records from it is what it records from our nodes);
-``wait-subscribed TOPIC=N ...`` returns once each topic has N subscriptions; ``take TOPIC TYPE OUT``
-writes the first message of a latched topic to OUT as CDR bytes.
+``wait-subscribed TOPIC=N ...`` returns once each topic has N subscriptions; ``take TOPIC TYPE QOS OUT``
+writes the first message of a topic (subscribed with one of the package's QoS classes) to OUT as CDR.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -163,8 +164,8 @@ def _wait_subscribed(wanted: dict[str, int]) -> None:  # pragma: no cover - runs
     print("subscribed", flush=True)
 
 
-def _take(topic: str, typename: str, out: Path) -> None:  # pragma: no cover - runs in its own process
-    """Write the first message of a latched topic as CDR (the caller bounds the time)."""
+def _take(topic: str, typename: str, qos: str, out: Path) -> None:  # pragma: no cover - own process
+    """Write the first message of a topic as CDR (the caller bounds the time)."""
     import rclpy
     from rclpy.serialization import serialize_message
     from rosidl_runtime_py.utilities import get_message
@@ -175,7 +176,8 @@ def _take(topic: str, typename: str, out: Path) -> None:  # pragma: no cover - r
     node = rclpy.create_node("rosbag2_test_take")
     got: list[bytes] = []
     node.create_subscription(get_message(typename), topic, lambda m: got.append(serialize_message(m)),
-                             qos_profile("latched"))
+                             qos_profile(qos))
+    print("taking", flush=True)
     while not got:
         rclpy.spin_once(node, timeout_sec=0.1)
     out.write_bytes(got[0])
@@ -191,11 +193,16 @@ def wait_subscribed(env: dict[str, str], wanted: dict[str, int], timeout_s: floa
     assert done.returncode == 0 and "subscribed" in done.output, f"subscriptions {wanted} not seen: {done.output}"
 
 
-def take_latched(env: dict[str, str], topic: str, typename: str, out: Path, timeout_s: float) -> bytes:
-    """The CDR bytes of the message a latched topic holds (what a late subscriber gets)."""
+def start_taking(env: dict[str, str], topic: str, typename: str, qos: str, out: Path) -> Any:
+    """A process that writes the first message on ``topic`` to ``out``: ``.wait(timeout_s)`` it."""
     from ros2_support import RosProcess
 
-    done = RosProcess([sys.executable, __file__, "take", topic, typename, str(out)], env).wait(timeout_s)
+    return RosProcess([sys.executable, __file__, "take", topic, typename, qos, str(out)], env)
+
+
+def take_latched(env: dict[str, str], topic: str, typename: str, out: Path, timeout_s: float) -> bytes:
+    """The CDR bytes of the message a latched topic holds (what a late subscriber gets)."""
+    done = start_taking(env, topic, typename, "latched", out).wait(timeout_s)
     assert done.returncode == 0 and out.is_file(), f"no message on {topic} within {timeout_s} s: {done.output}"
     return out.read_bytes()
 
@@ -205,7 +212,7 @@ if __name__ == "__main__":
         _publish_forever()
     elif sys.argv[1:2] == ["wait-subscribed"]:
         _wait_subscribed({t: int(n) for t, n in (a.rsplit("=", 1) for a in sys.argv[2:])})
-    elif sys.argv[1:2] == ["take"] and len(sys.argv) == 5:
-        _take(sys.argv[2], sys.argv[3], Path(sys.argv[4]))
+    elif sys.argv[1:2] == ["take"] and len(sys.argv) == 6:
+        _take(sys.argv[2], sys.argv[3], sys.argv[4], Path(sys.argv[5]))
     else:
-        sys.exit(f"usage: {sys.argv[0]} publish | wait-subscribed TOPIC=N... | take TOPIC TYPE OUT")
+        sys.exit(f"usage: {sys.argv[0]} publish | wait-subscribed TOPIC=N... | take TOPIC TYPE QOS OUT")
