@@ -148,12 +148,15 @@ class TactileFusionNode(Component):
 
     def _resolve(self) -> None:
         """Fuse, keep or drop each pending frame by where its stamp lies in the pose buffers' window."""
-        buffers = self._pose_buffers()
-        newest = [b.newest_stamp() for b in buffers]
-        if any(stamp is None for stamp in newest):
+        filled = [b for b in self._pose_buffers() if len(b)]
+        if not filled:
             return  # no window yet: nothing can be judged
-        oldest = max(b.oldest_stamp() for b in buffers)
-        covered, reference = min(newest), max(newest)
+        oldest = max(b.oldest_stamp() for b in filled)
+        reference = max(b.newest_stamp() for b in filled)
+        # A frame is joined once every buffer reaches past it; with one still empty (the object never
+        # tracked) none is, and frames time out against the other one.
+        complete = len(filled) == len(self._pose_buffers())
+        covered = min(b.newest_stamp() for b in filled) if complete else None
         future_ns = int(self.params.max_future_s * 1e9)
         wait_ns = int(self.params.max_wait_s * 1e9)
         waiting = []
@@ -163,7 +166,7 @@ class TactileFusionNode(Component):
                                                   f"pose ({reference} ns)")
             elif frame.stamp < oldest:
                 self._drop(frame, "stale_stamp", f"older than the oldest buffered pose ({oldest} ns)")
-            elif frame.stamp <= covered:
+            elif covered is not None and frame.stamp <= covered:
                 self._fuse(frame)
             elif reference - frame.stamp > wait_ns:
                 self._drop(frame, "no_pose_in_time", f"poses did not arrive within {self.params.max_wait_s} s")

@@ -138,3 +138,14 @@ def test_one_pose_stamped_in_the_future_does_not_move_the_window() -> None:
     assert fusion.frames_fused == 19 and not fusion.frames_dropped and stats.dropped_total == 0
     assert fusion.sensor_poses.outliers == 1
     np.testing.assert_allclose(fusion.cloud().points[:, 2], [s / 1e9 for s in stamps], atol=1e-6)
+
+
+def test_frames_time_out_when_the_object_is_never_tracked() -> None:
+    frames = [("gelsight/contact_points", t * MS, _frame(t * MS)) for t in range(100, 2001, 100)]
+    fusion = TactileFusionNode(FusionParams(use_object_pose=True, max_wait_s=0.5))
+    host = LocalHost([fusion])
+    host.add_source(sorted(_pose_stream(0, 2000) + frames, key=lambda m: m[1]))
+    host.run()
+    host.close()
+    assert fusion.frames_fused == 0 and len(fusion._pending) <= 6  # frames within 0.5 s of the last pose wait
+    assert fusion.frames_dropped == {"no_pose_in_time": 20 - len(fusion._pending)}
