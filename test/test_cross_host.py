@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,6 +34,9 @@ FIELD_TYPE = "sensor_msgs/msg/PointCloud2"
 FIELD_TOPIC, POINTS_TOPIC = "/tactile/field", "/tactile/points"
 #: The wall time the recording needs to play (8.3 s at rate 1) plus start-up on a loaded machine.
 PLAY_TIMEOUT_S = 120.0
+#: After a subscription shows in the graph, time for every publisher to match it too (DDS discovery is
+#: per participant pair).
+DISCOVERY_MARGIN_S = 1.0
 
 
 @dataclass
@@ -63,10 +67,12 @@ def _recorded(path: Path, topic: str) -> list[bytes]:
     return [bytes(data) for _, _, _, data in open_recording(path).messages(topics=[topic])]
 
 
-def _local_replay(recording: Path, params: Path, out: Path) -> Path:
+def _local_replay(recording: Path, params: Path, out: Path, *nodes: str) -> Path:
+    """``tactile-field replay`` (of ``nodes`` only, when given), recording everything to ``out``."""
+    only = ["--nodes", ",".join(nodes)] if nodes else []
     with contextlib.redirect_stdout(io.StringIO()):
         assert cli(["replay", str(recording), "--params", str(params), "--record", str(out), "--force",
-                    "--quiet"]) == 0
+                    "--quiet", *only]) == 0
     return out
 
 
@@ -87,26 +93,94 @@ def capture(tmp_path_factory) -> Capture:
     return Capture(recording, params, frames, fields[0])
 
 
-def test_bag_play_into_the_rclpy_graph_fuses_the_local_hosts_field(ros2_install, capture, tmp_path) -> None:
-    env = ros2_install
+def play_all(env: dict[str, str], recording: Path, log: Path, subscriptions: dict[str, int]) -> None:
+    """``ros2 bag play`` that loses nothing to discovery.
+
+    It starts paused and resumes once every topic has its subscriptions (``subscriptions``; 1, the
+    recorder's, for the topics not named there).
+    """
+    topics = [t.name if t.name.startswith("/") else "/" + t.name for t in open_recording(recording).topics()]
+    with RosProcess(["ros2", "bag", "play", "--start-paused", str(recording)], env, log_path=log) as play:
+        wait_subscribed(env, {t: subscriptions.get(t, 1) for t in topics})
+        time.sleep(DISCOVERY_MARGIN_S)
+        resume = run_bounded(["ros2", "service", "call", "/rosbag2_player/resume",
+                              "rosbag2_interfaces/srv/Resume"], env, START_TIMEOUT_S)
+        assert resume.returncode == 0, resume.output
+        done = play.wait(PLAY_TIMEOUT_S)
+    assert done.returncode == 0, done.output
+
+
+@dataclass
+class RclpyRun:
+    """What the rclpy graph did with the capture: the field it latched and what rosbag2 recorded of it."""
+
+    field: VoxelGrid
+    bag: Path
+
+
+@pytest.fixture(scope="module")
+def rclpy_run(ros2_install, capture, tmp_path_factory) -> RclpyRun:
+    """``ros2 bag play`` of the capture into gelsight + tactile_fusion, ``ros2 bag record -s mcap -a`` alongside."""
+    env, out = ros2_install, tmp_path_factory.mktemp("rclpy_run")
     params = ["--ros-args", "--params-file", str(capture.params)]
     with RosProcess(["ros2", "run", "tactile_field_ros", "gelsight", *params], env,
-                    log_path=tmp_path / "gelsight.log") as gelsight, \
+                    log_path=out / "gelsight.log") as gelsight, \
          RosProcess(["ros2", "run", "tactile_field_ros", "tactile_fusion", *params], env,
-                    log_path=tmp_path / "tactile_fusion.log") as fusion:
+                    log_path=out / "tactile_fusion.log") as fusion:
         wait_subscribed(env, {"/gelsight/image_raw": 1, "/gelsight/contact_points": 1, "/mocap/gelsight/pose": 1,
                               "/mocap/object/pose": 1})
-        play = run_bounded(["ros2", "bag", "play", str(capture.recording)], env, PLAY_TIMEOUT_S)
-        assert play.returncode == 0, play.output
-        try:
-            cdr = take_latched(env, FIELD_TOPIC, FIELD_TYPE, tmp_path / "field.cdr", START_TIMEOUT_S)
-        except AssertionError as exc:
-            raise AssertionError(f"{exc}\ntactile_fusion: {fusion.output_so_far()[-2000:]}\n"
-                                 f"gelsight: {gelsight.output_so_far()[-2000:]}") from None
-    field = registry.decode(cdr, FIELD_TYPE, VoxelGrid)
-    local = capture.local_field
+        with RosProcess(["ros2", "bag", "record", "-s", "mcap", "-a", "-o", str(out / "recorded")], env,
+                        log_path=out / "record.log") as record:
+            assert record.wait_for_output("Recording...", START_TIMEOUT_S), record.output_so_far()
+            wait_subscribed(env, {FIELD_TOPIC: 1, POINTS_TOPIC: 1})
+            play_all(env, capture.recording, out / "play.log", {"/gelsight/image_raw": 2,
+                                                                 "/mocap/gelsight/pose": 2, "/mocap/object/pose": 2})
+            try:
+                cdr = take_latched(env, FIELD_TOPIC, FIELD_TYPE, out / "field.cdr", START_TIMEOUT_S)
+            except AssertionError as exc:
+                raise AssertionError(f"{exc}\ntactile_fusion: {fusion.output_so_far()[-2000:]}\n"
+                                     f"gelsight: {gelsight.output_so_far()[-2000:]}") from None
+            stopped = record.stop()
+            assert stopped.returncode == 0, stopped.output
+    return RclpyRun(registry.decode(cdr, FIELD_TYPE, VoxelGrid), out / "recorded")
+
+
+def _assert_same_field(field: VoxelGrid, local: VoxelGrid) -> None:
     assert (field.frame_id, field.stamp, field.values.shape) == (local.frame_id, local.stamp, local.values.shape)
     np.testing.assert_array_equal(field.bounds_min, local.bounds_min)
     np.testing.assert_array_equal(field.bounds_max, local.bounds_max)
     np.testing.assert_array_equal(field.values, local.values)
-    assert int((local.values > local.values.min()).sum()) > 0
+
+
+def test_bag_play_into_the_rclpy_graph_fuses_the_local_hosts_field(capture, rclpy_run) -> None:
+    _assert_same_field(rclpy_run.field, capture.local_field)
+    assert int((capture.local_field.values > capture.local_field.values.min()).sum()) > 0
+
+
+def test_what_ros2_bag_record_wrote_reads_back(capture, rclpy_run) -> None:
+    """Every topic of the running graph, fully qualified, with the counts it carried; every message decodes."""
+    recorded = open_recording(rclpy_run.bag)
+    topics = {t.name: t for t in recorded.topics()}
+    played = {t.name: t for t in open_recording(capture.recording).topics()}
+    for name, t in played.items():
+        fq = name if name.startswith("/") else "/" + name
+        assert (topics[fq].type, topics[fq].count) == (t.type, t.count), fq
+    assert topics[POINTS_TOPIC].count == capture.frames
+    assert topics[FIELD_TOPIC].count == 1 and topics[FIELD_TOPIC].type == FIELD_TYPE
+    assert topics["/gelsight/contact_points"].count == capture.frames
+    decoded = sum(1 for _ in recorded.decoded())
+    assert decoded == recorded.message_count() == sum(t.count for t in topics.values())
+
+
+def test_tactile_field_replay_of_the_rosbag2_recording_fuses_the_same_field(capture, rclpy_run, tmp_path) -> None:
+    """The bag rosbag2 wrote (fully qualified names, receive-time log stamps) replays into the local host.
+
+    Only tactile_fusion runs: the bag already holds the rclpy gelsight's contact points, so the local
+    fusion of them is a check of that node across hosts too.
+    """
+    out = _local_replay(rclpy_run.bag, capture.params, tmp_path / "again.mcap", "tactile_fusion")
+    fields = [registry.decode(d, FIELD_TYPE, VoxelGrid) for d in _recorded(out, FIELD_TOPIC)]
+    # the recording already holds the graph's own field; the replayed graph adds its two
+    assert len(fields) == 3
+    for field in fields:
+        _assert_same_field(field, capture.local_field)
