@@ -105,3 +105,19 @@ def test_replay_launch_names_a_missing_file(ros2_install: dict[str, str], captur
 def test_inference_launch_publishes_a_latched_field_and_a_path(ros2_install: dict[str, str], tmp_path: Path) -> None:
     """inference.launch.py on the synthetic camera: a field (also to a late subscriber) and a nav_msgs/Path."""
     run_launch_test("inference_launch_test.py", ros2_install, tmp_path, timeout_s=300)
+
+
+def test_rviz_argument_starts_rviz2_only_when_asked(ros2_install: dict[str, str]) -> None:
+    """rviz:=false (the default) looks nothing up; rviz:=true runs rviz2 on the installed config."""
+    quiet = _checked(run_bounded(["ros2", "launch", "tactile_field_ros", "viewers.launch.py"], ros2_install,
+                                 timeout_s=60), "viewers.launch.py")
+    assert "rviz2" not in quiet.output
+    shown = _checked(run_bounded(["ros2", "launch", "tactile_field_ros", "viewers.launch.py", "rviz:=true", "--print"],
+                                 ros2_install, timeout_s=60), "viewers.launch.py --print")
+    config = re.search(r"ExecInPkg\(pkg='rviz2', exec='rviz2'\), '-d', '([^']+)'", shown.output)
+    assert config, shown.output
+    assert Path(config.group(1)).is_file() and "/share/tactile_field_ros/rviz/" in config.group(1)
+    if shutil.which("rviz2", path=ros2_install["PATH"]) is None:  # RViz is not in a minimal ROS 2 install
+        asked = run_bounded(["ros2", "launch", "tactile_field_ros", "viewers.launch.py", "rviz:=true"],
+                            ros2_install, timeout_s=60)
+        assert "package 'rviz2' not found" in asked.output, asked.output

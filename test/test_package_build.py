@@ -70,13 +70,16 @@ def test_executables_in_lib_pkg(colcon_install: Path, repo_root: Path) -> None:
         assert exe.is_file() and os.access(exe, os.X_OK), f"{exe} missing or not executable"
 
 
-def test_launch_and_params_in_share(colcon_install: Path, repo_root: Path) -> None:
+#: Data folders installed to share/<pkg>, with the files each holds.
+SHARED_DATA = {"launch": "*launch.py", "params": "*.yaml", "rviz": "*.rviz", "foxglove": "*.json"}
+
+
+@pytest.mark.parametrize("folder", sorted(SHARED_DATA))
+def test_data_files_in_share(colcon_install: Path, repo_root: Path, folder: str) -> None:
     share = colcon_install / "share" / "tactile_field_ros"
-    launch_files = sorted(p.name for p in (repo_root / "launch").glob("*launch.py"))
-    params = sorted(p.name for p in (repo_root / "params").glob("*.yaml"))
-    assert launch_files and params
-    assert sorted(p.name for p in (share / "launch").iterdir()) == launch_files
-    assert sorted(p.name for p in (share / "params").iterdir()) == params
+    files = sorted(p.name for p in (repo_root / folder).glob(SHARED_DATA[folder]))
+    assert files, f"{folder}/ holds no {SHARED_DATA[folder]}"
+    assert sorted(p.name for p in (share / folder).iterdir()) == files
 
 
 def test_installed_tool_runs(colcon_install: Path) -> None:
