@@ -81,9 +81,16 @@ def test_json_structure_errors_name_the_file_and_key(checkpoint: Path, edit, mat
     _one_line_error(checkpoint, match)
 
 
-def test_json_that_does_not_parse_is_named(checkpoint: Path) -> None:
-    checkpoint.with_name("micro.json").write_bytes(b'{"format": \xff')
+@pytest.mark.parametrize("text", [b'{"format": \xff', b"[" * 100_000], ids=["not-utf8", "nested-too-deep"])
+def test_json_that_does_not_parse_is_named(checkpoint: Path, text: bytes) -> None:
+    checkpoint.with_name("micro.json").write_bytes(text)
     _one_line_error(checkpoint, r"micro\.json: not valid JSON")
+
+
+def test_a_weights_header_nested_too_deep_is_named(checkpoint: Path) -> None:
+    header = b"[" * 100_000
+    checkpoint.with_name("micro.safetensors").write_bytes(struct.pack("<Q", len(header)) + header)
+    _one_line_error(checkpoint, r"micro\.safetensors: damaged header \(not JSON")
 
 
 def test_optimizer_state_of_the_wrong_shape_is_named(checkpoint: Path) -> None:

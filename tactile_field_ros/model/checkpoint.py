@@ -100,7 +100,7 @@ def read_checkpoint_meta(path: str | os.PathLike[str]) -> dict[str, Any]:
         raise ValidationError(f"checkpoint {stem}: missing {js.name}")
     try:
         meta = json.loads(js.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:  # RecursionError: nesting too deep
         raise ValidationError(f"checkpoint {js}: not valid JSON: {exc}") from None
     if not isinstance(meta, dict):
         raise ValidationError(f"checkpoint {js}: expected a JSON object at the top level, got a "

@@ -50,7 +50,7 @@ def check_safetensors_layout(path: str | os.PathLike[str]) -> None:
         raw = f.read(header_len)
     try:
         header = json.loads(raw)
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:  # RecursionError: nesting too deep
         raise ValidationError(f"weights file {path}: damaged header (not JSON: {exc})") from None
     if not isinstance(header, dict):
         raise ValidationError(f"weights file {path}: damaged header (a JSON {type(header).__name__}, not an object)")
