@@ -209,3 +209,9 @@ def test_rclpy_field_predictor_refuses_an_unavailable_device_in_one_line(ros2_in
     assert done.returncode not in (0, None), done.output[-2000:]
     assert "Traceback" not in done.output, done.output[-2000:]
     assert "'quantum' is not a device of this machine; available: cpu" in done.output
+
+
+@pytest.mark.parametrize("spec", [{"preset": "tiny", 5: 1, "zz": 2}, {5: 1, "zz": 2}])
+def test_unknown_config_keys_of_mixed_types_are_named(spec: dict) -> None:
+    with pytest.raises(ValidationError, match=r"unknown keys \['5', 'zz'\]"):
+        get_config(spec)

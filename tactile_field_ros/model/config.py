@@ -132,7 +132,7 @@ class ModelConfig:
         if not isinstance(data, dict):
             raise ValidationError(f"model config: expected a mapping, got {type(data).__name__}")
         known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - known)
+        unknown = sorted(map(str, set(data) - known))
         if unknown:
             raise ValidationError(f"model config: unknown keys {unknown}")
         return cls(**data)
@@ -266,7 +266,7 @@ def get_config(spec: str | dict[str, Any] | ModelConfig) -> ModelConfig:
             return ModelConfig.from_dict(spec)
         base = get_config(str(preset))
         known = {f.name for f in dataclasses.fields(ModelConfig)}
-        unknown = sorted(set(spec) - known)
+        unknown = sorted(map(str, set(spec) - known))
         if unknown:
             raise ValidationError(f"model config: unknown keys {unknown}")
         return base.replace(**spec)
