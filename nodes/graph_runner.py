@@ -19,6 +19,7 @@ from msg_adapters.recording.reader import open_recording
 from nodes.component import Component
 from nodes.graph import build_components
 from nodes.local_host import HostStats, LocalHost
+from nodes.names import Remap
 from nodes.recorder import RecorderSink
 from nodes.replay import replay_source
 from tactile_field_ros.validation import ValidationError
@@ -48,6 +49,7 @@ def run_graph(
     duration_ns: int | None = None,
     progress: bool = True,
     overwrite: bool = False,
+    remap: Iterable[str | Remap] = (),
 ) -> GraphRun:
     """Build the graph of ``params_file`` (or use ``components``), replay ``recordings`` through it.
 
@@ -61,7 +63,7 @@ def run_graph(
                               f"got {duration_ns!r}")
     recs = [open_recording(p) for p in recordings]
     comps = components if components is not None else build_components(params_file, overrides, only)
-    host = LocalHost(comps)
+    host = LocalHost(comps, remap=remap)  # ROS 2 rules ('a:=b', '__ns:=/robot'), as rcl applies them
     if record is not None:
         host.add_sink(RecorderSink(record, topics=record_topics, qos_of=host.topic_qos, overwrite=overwrite))
     total = sum(r.message_count() for r in recs)

@@ -22,13 +22,15 @@ import heapq
 import itertools
 import logging
 from collections import Counter
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from msg_adapters import registry, typestore
 from nodes.component import Component, In
 from nodes.handler_policy import HandlerErrors, UndecodableMessage, is_input_error, reason
+from nodes.names import ROOT_NAMESPACE, Remap, node_identity, parse_remaps, recorded_topic_name, resolve_topic_name
+from tactile_field_ros.validation import ValidationError
 
 log = logging.getLogger("tactile_field_ros.local_host")
 
@@ -101,12 +103,12 @@ class LocalHost:
         self,
         components: Iterable[Component],
         *,
-        remap: dict[str, str] | None = None,
+        remap: Mapping[str, str] | Iterable[str | Remap] | None = None,
         strict_cdr: bool = False,
         fail_on_errors: bool = True,
     ) -> None:
         self.components = list(components)
-        self.remap = dict(remap or {})
+        self.remap = parse_remaps(remap)  # ROS 2 rules: 'a:=b', 'node:a:=b', '__ns:=/robot'
         self.strict_cdr = strict_cdr
         self.fail_on_errors = fail_on_errors
         self.stats = HostStats()
@@ -130,18 +132,30 @@ class LocalHost:
 
     # -- wiring ------------------------------------------------------------------------------
 
-    def topic(self, name: str) -> str:
-        """The topic a port name resolves to after remapping."""
-        return self.remap.get(name, name)
+    def topic(self, name: str, node: str | None = None) -> str:
+        """The fully qualified topic ``name`` resolves to, as rcl resolves it (``nodes.names``).
+
+        A port's name (``node`` given) resolves for that node: its namespace (``__ns:=`` rules), ``~``
+        and the remapping rules. A recorded name (no node) is in the root namespace: rosbag2's
+        ``/a/b`` stays, our older recordings' ``a/b`` becomes ``/a/b``, a name no ROS 2 topic can
+        have stays as it is (no port can match it; sinks still get it).
+        """
+        if node is None:
+            try:
+                return recorded_topic_name(name)
+            except ValidationError:
+                return name
+        ident = node_identity(node, ROOT_NAMESPACE, self.remap)
+        return resolve_topic_name(name, ident.name, ident.namespace, self.remap)
 
     def _wire(self, comp: Component) -> None:
         for attr, port in comp.inputs().items():
-            topic = self.topic(port.topic)
+            topic = self.topic(port.topic, comp.name)
             self._subs.setdefault(topic, []).append(_Subscription(comp, port, comp.handler(attr)))
             self._topic_types.setdefault(topic, port.ros_type or registry.default_typename(port.msg_type))
             self._topic_qos.setdefault(topic, port.qos)
         for attr, port in comp.outputs().items():
-            topic = self.topic(port.topic)
+            topic = self.topic(port.topic, comp.name)
             typename = port.ros_type or registry.default_typename(port.msg_type)
             self._topic_types[topic] = typename
             self._topic_qos[topic] = port.qos

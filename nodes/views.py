@@ -17,6 +17,7 @@ import numpy as np
 
 from msg_adapters import registry
 from msg_adapters.recording.reader import open_recording
+from msg_adapters.recording.topic_names import root_qualified
 from tactile_field_ros.fusion import PoseBuffer, PoseBufferParams, UnitCubeTransform
 from tactile_field_ros.types import CameraIntrinsics, ImageFrame, PoseSample
 from tactile_field_ros.validation import ValidationError
@@ -48,6 +49,7 @@ def posed_views(recording: str | os.PathLike[str], *, clock_offset_ns: int = 0,
     infos: dict[int, CameraIntrinsics] = {}
     for topic, typename, _, data in rec.messages(topics=[IMAGE_TOPIC, INFO_TOPIC, CAMERA_POSE_TOPIC,
                                                           OBJECT_POSE_TOPIC]):
+        topic = root_qualified(topic)[1:]  # '/a/b' (rosbag2, ours now) and 'a/b' (older) alike
         if topic == IMAGE_TOPIC:
             frames.append(registry.decode(data, typename, ImageFrame))
         elif topic == INFO_TOPIC:

@@ -126,7 +126,7 @@ def test_bad_messages_are_dropped_counted_logged_and_the_host_keeps_going(caplog
     host.close()
     assert scaler.seen == [1, 1]  # stamps come from the message, both good ones got through
     assert stats.dropped_total == 2
-    assert stats.delivered["gelsight/pressure"] == 2
+    assert stats.delivered["/gelsight/pressure"] == 2
     lines = [r.getMessage() for r in caplog.records if "dropped" in r.getMessage()]
     assert len(lines) == 2 and all("scaler" in line and "gelsight/pressure" in line for line in lines)
 
@@ -165,8 +165,8 @@ def test_record_replay_and_sink_flush_on_close(tmp_path) -> None:
         host.run()
     rec = open_recording(out)
     counts = {t.name: t.count for t in rec.topics()}
-    assert counts == {"gelsight/pressure": 3, "scaled": 3}
-    decoded = [registry.decode(m.data, m.typename, PressureMap) for m in rec.messages(topics=["scaled"])]
+    assert counts == {"/gelsight/pressure": 3, "/scaled": 3}
+    decoded = [registry.decode(m.data, m.typename, PressureMap) for m in rec.messages(topics=["/scaled"])]
     assert np.allclose(decoded[0].values, 0.15)
     assert "kind" in open_recording(src).metadata()["tactile_field_ros"]
 

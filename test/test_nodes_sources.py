@@ -42,9 +42,9 @@ def run_camera(params: CameraParams, seconds: float) -> list[tuple[str, object]]
 def test_synthetic_camera_renders_the_object_with_intrinsics_and_pose() -> None:
     items = run_camera(CameraParams(source="synthetic", synthetic_kind="light", width=96, height=72, rate_hz=10.0,
                                     max_frames=2), 0.5)
-    images = [p for t, p in items if t == "camera/color/image_raw"]
-    infos = [p for t, p in items if t == "camera/color/camera_info"]
-    poses = [p for t, p in items if t == "camera/pose_in_object"]
+    images = [p for t, p in items if t == "/camera/color/image_raw"]
+    infos = [p for t, p in items if t == "/camera/color/camera_info"]
+    poses = [p for t, p in items if t == "/camera/pose_in_object"]
     assert len(images) == len(infos) == len(poses) == 2
     assert isinstance(images[0], ImageFrame) and images[0].data.shape == (72, 96, 3)
     assert isinstance(infos[0], CameraIntrinsics) and infos[0].fx == pytest.approx(615.0 * 96 / 640)
@@ -59,7 +59,7 @@ def test_folder_camera_cycles_through_images(tmp_path) -> None:
     for i, colour in enumerate((10, 200)):
         cv2.imwrite(str(tmp_path / f"{i}.png"), np.full((30, 40, 3), colour, np.uint8))
     items = run_camera(CameraParams(source="folder", folder=str(tmp_path), width=40, height=30, rate_hz=10.0), 0.25)
-    means = [float(p.data.mean()) for t, p in items if t == "camera/color/image_raw"]
+    means = [float(p.data.mean()) for t, p in items if t == "/camera/color/image_raw"]
     assert means == [10.0, 200.0, 10.0]
     with pytest.raises(ValidationError, match="'folder'"):
         CameraNode(CameraParams(source="folder", folder=str(tmp_path / "missing"))).on_start()

@@ -31,6 +31,7 @@ from .chunks import chunk_data, salvage_cut_chunk
 from .errors import RecordingError, UnsupportedEncodingError, UnsupportedSchemaError
 from .lexer import RECORD_HEAD, LexResult, index_chunk, lex_file, message_at, parse_body, read_record_at
 from .schemas import decoder_for
+from .topic_names import root_qualified, root_qualified_set
 
 _log = logging.getLogger(__name__)
 
@@ -347,7 +348,10 @@ class McapRecording:
     def _file_stream(self, fno: int, f: FileIndex, wanted: set[str] | None, start: int | None, end: int | None):
         entries = f.entries
         i = 0 if start is None else bisect_left(entries, start, key=lambda e: e[0])
-        keep = None if wanted is None else {cid for cid, ch in f.channels.items() if ch.topic in wanted}
+        # 'a/b' and '/a/b' name one topic: rosbag2 stores fully qualified names, older recordings relative ones.
+        qualified = None if wanted is None else root_qualified_set(wanted)
+        keep = None if qualified is None else {
+            cid for cid, ch in f.channels.items() if root_qualified(ch.topic) in qualified}
         for entry in entries[i:]:
             if end is not None and entry[0] >= end:
                 return

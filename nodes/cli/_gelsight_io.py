@@ -34,6 +34,7 @@ def read_frames(path: str | os.PathLike[str], image_topic: str,
                 truth_topic: str | None = None) -> tuple[list[int], np.ndarray, dict[int, np.ndarray]]:
     """Stamps and (N, H, W, 3) RGB frames on ``image_topic``, plus truth maps by stamp on ``truth_topic``."""
     from msg_adapters.recording import open_recording
+    from msg_adapters.recording.topic_names import root_qualified
     from msg_adapters.registry import decode
 
     topics = [image_topic] + ([truth_topic] if truth_topic else [])
@@ -41,7 +42,7 @@ def read_frames(path: str | os.PathLike[str], image_topic: str,
     frames: list[np.ndarray] = []
     truth: dict[int, np.ndarray] = {}
     for topic, typename, _log_ns, data in open_recording(path).messages(topics=topics):
-        if topic == image_topic:
+        if root_qualified(topic) == root_qualified(image_topic):  # '/a/b' and 'a/b' name one topic
             img = decode(data, typename, ImageFrame)
             if img.encoding not in ("rgb8", "bgr8"):
                 raise ValidationError(f"{path}: {image_topic} has encoding {img.encoding!r}, expected rgb8 or bgr8")

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from nodes.cli._graph_cli import add_graph_options, print_graph_run, selected_nodes
+from nodes.cli._graph_cli import add_graph_options, graph_remaps, print_graph_run, selected_nodes
 from nodes.graph_runner import run_graph
 from nodes.share import share_path
 
@@ -28,5 +28,5 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the graph and print what it did."""
     result = run_graph(args.params, args.recordings, record=args.record, only=selected_nodes(args),
-                       progress=not args.quiet, overwrite=args.force)
+                       progress=not args.quiet, overwrite=args.force, remap=graph_remaps(args))
     return print_graph_run(result)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from nodes.cli._graph_cli import add_graph_options, print_graph_run, selected_nodes
+from nodes.cli._graph_cli import add_graph_options, graph_remaps, print_graph_run, selected_nodes
 from nodes.graph_runner import MAX_DURATION_NS, run_graph
 
 
@@ -44,5 +44,5 @@ def run(args: argparse.Namespace) -> int:
     """Run the graph and print what it did."""
     result = run_graph(args.params, args.recording, record=args.record, only=selected_nodes(args),
                        duration_ns=duration_ns(args.duration, args.recording), progress=not args.quiet,
-                       overwrite=args.force)
+                       overwrite=args.force, remap=graph_remaps(args))
     return print_graph_run(result)
