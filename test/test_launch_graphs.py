@@ -2,10 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The launch files and installed data under real ROS 2, from a ``colcon build`` install.
 
-The launch tests live in ``test/launch/*_launch_test.py``, which pytest does not collect: upstream
-Jazzy's launch_testing pytest plugin aborts pytest 9, so ``pytest.ini`` keeps that plugin out and these
-tests run each file with the ``launch_test`` command (launch_testing's own runner, the same on every
-Jazzy) in a bounded subprocess. The inputs are made by the installed ``tactile-field`` tool, as a user
+The launch tests live in ``test/launch/*_launch_test.py`` and run with the ``launch_test`` command
+(see ``launch_runner``). The inputs are made by the installed ``tactile-field`` tool, as a user
 on a workstation makes them: a small synthetic capture, a GelSight calibration from simulated ball
 presses, and the object's density grid.
 """
@@ -18,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from launch_runner import run_launch_test
 from ros2_support import Finished, RosProcess, run_bounded
 
-LAUNCH_TESTS = Path(__file__).resolve().parent / "launch"
 #: Small enough to make in seconds, with enough GelSight contact frames for a field.
 SYNTH_ARGS = ["--objects", "1", "--kind", "plant", "--seed", "1", "--views", "3", "--gelsight-frames", "150",
               "--width", "64", "--height", "48", "--no-sheet"]
@@ -60,15 +58,6 @@ def capture_inputs(ros2_install: dict[str, str], tmp_path_factory: pytest.TempPa
              "tactile-field calibrate-gelsight")
     write_density_grid(inputs / "capture.mcap", inputs / DENSITY)
     return inputs
-
-
-def run_launch_test(name: str, env: dict[str, str], inputs: Path, timeout_s: float) -> Finished:
-    """``launch_test test/launch/<name>`` with the install's environment; its result, checked."""
-    launch_test = shutil.which("launch_test", path=env["PATH"])
-    assert launch_test, "the launch_test command is not on the ROS 2 PATH"
-    result = run_bounded([launch_test, str(LAUNCH_TESTS / name)], dict(env, TACTILE_LAUNCH_INPUTS=str(inputs)),
-                         timeout_s=timeout_s, cwd=inputs)
-    return _checked(result, f"launch_test {name}")
 
 
 def test_installed_replay_runs_with_its_default_params(ros2_install: dict[str, str], capture_inputs: Path) -> None:

@@ -1,80 +1,21 @@
 # Copyright 2026 The tactile_field_ros Authors
 # SPDX-License-Identifier: Apache-2.0
-"""Launch tests of the rclpy host: real nodes, real DDS, run by ``colcon test`` on a ROS 2 Jazzy machine.
+"""The planner and tactile_fusion executables under real rclpy: ``test/launch/nodes_launch_test.py``.
 
-They start the ``planner`` executable with a parameter file, publish a field on
-``tactile/predicted_field`` (latched) and wait for ``planner/path``; and start ``tactile_fusion`` and
-check its declared parameters carry descriptions and ranges. Without rclpy the module is skipped
-with the reason shown in the pytest summary.
+The launch test runs with the ``launch_test`` command against a ``colcon build`` install (see
+``launch_runner``): collected by pytest's launch_testing plugin instead, in the source tree, its
+``Node(package="tactile_field_ros")`` actions cannot find the package (no install on the ament
+index) and that plugin aborts pytest 9. Skipped with the reason where no ROS 2 Jazzy is found.
 """
 
 from __future__ import annotations
 
-import pytest
+from pathlib import Path
 
-rclpy = pytest.importorskip("rclpy", reason="rclpy is not installed: these launch tests need ROS 2 Jazzy "
-                                            "(colcon test on a workstation)")
-launch = pytest.importorskip("launch")
-launch_ros = pytest.importorskip("launch_ros")
-launch_testing = pytest.importorskip("launch_testing")
-
-import time  # noqa: E402
-import unittest  # noqa: E402
-
-import numpy as np  # noqa: E402
-from launch_ros.actions import Node  # noqa: E402
-
-from msg_adapters import registry  # noqa: E402
-from msg_adapters.typestore import msg_class  # noqa: E402
-from nodes.rclpy_host import qos_profile  # noqa: E402
-from tactile_field_ros.types import PlannedPath, VoxelGrid  # noqa: E402
+from launch_runner import run_launch_test
 
 
-@pytest.mark.launch_test
-def generate_test_description():  # noqa: D103
-    planner = Node(package="tactile_field_ros", executable="planner", name="planner",
-                   parameters=[{"tau": 0.09, "time_limit": 0.5}])
-    fusion = Node(package="tactile_field_ros", executable="tactile_fusion", name="tactile_fusion")
-    return launch.LaunchDescription([planner, fusion, launch_testing.actions.ReadyToTest()])
-
-
-class TestPlannerNode(unittest.TestCase):
-    """The planner answers a latched field with a collision-free path."""
-
-    @classmethod
-    def setUpClass(cls) -> None:
-        rclpy.init()
-        cls.node = rclpy.create_node("launch_test_probe")
-
-    @classmethod
-    def tearDownClass(cls) -> None:
-        cls.node.destroy_node()
-        rclpy.shutdown()
-
-    def test_path_for_a_field(self) -> None:
-        values = np.zeros((20, 20, 20), np.float32)
-        values[7:13, 7:13, 7:13] = 1.0
-        grid = VoxelGrid.unit_cube(values)
-        typename = registry.default_typename(VoxelGrid)
-        pub = self.node.create_publisher(msg_class(typename), "tactile/predicted_field", qos_profile("latched"))
-        paths = []
-        self.node.create_subscription(msg_class("nav_msgs/msg/Path"), "planner/path",
-                                      lambda m: paths.append(registry.from_msg(m, "nav_msgs/msg/Path", PlannedPath)),
-                                      qos_profile("reliable"))
-        pub.publish(registry.to_msg(grid, typename))
-        end = time.time() + 20
-        while not paths and time.time() < end:
-            rclpy.spin_once(self.node, timeout_sec=0.1)
-        self.assertTrue(paths, "no path on planner/path within 20 s")
-        self.assertTrue(np.all(grid.sample_nearest(paths[0].points) <= 0.09))
-
-    def test_parameters_are_described_with_ranges(self) -> None:
-        from rcl_interfaces.srv import DescribeParameters
-
-        client = self.node.create_client(DescribeParameters, "/tactile_fusion/describe_parameters")
-        self.assertTrue(client.wait_for_service(timeout_sec=20))
-        future = client.call_async(DescribeParameters.Request(names=["radius"]))
-        rclpy.spin_until_future_complete(self.node, future, timeout_sec=10)
-        desc = future.result().descriptors[0]
-        self.assertIn("radius", desc.description)
-        self.assertEqual(len(desc.floating_point_range), 1)
+def test_planner_and_fusion_nodes(ros2_install: dict[str, str], tmp_path: Path) -> None:
+    """A latched field in, a collision-free path out; parameters described with ranges; clean exits."""
+    result = run_launch_test("nodes_launch_test.py", ros2_install, tmp_path, timeout_s=180)
+    assert "test_path_for_a_field" in result.output and "test_parameters_are_described_with_ranges" in result.output
