@@ -402,8 +402,12 @@ class McapRecording:
         key = (fno, channel.id)
         decoder = self._decoders.get(key)
         if decoder is None:
+            try:
+                text = schema.data.decode() if schema else ""
+            except UnicodeDecodeError as exc:
+                raise UnsupportedSchemaError(f"schema {schema.name!r}: its definition is not UTF-8 text") from exc
             decoder = decoder_for(channel.topic, channel.message_encoding, schema.name if schema else "",
-                                  schema.encoding if schema else "", schema.data.decode() if schema else "")
+                                  schema.encoding if schema else "", text)
             self._decoders[key] = decoder
         return decoder
 
