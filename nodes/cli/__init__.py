@@ -15,9 +15,17 @@ import importlib
 import logging
 import pkgutil
 import sys
+import traceback
 from collections.abc import Sequence
 
-from tactile_field_ros.validation import ValidationError
+from nodes.cli._errors import (
+    EXIT_FAILURE,
+    EXIT_INTERNAL_ERROR,
+    EXIT_INTERRUPTED,
+    error_line,
+    internal_error_line,
+    is_expected,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -39,7 +47,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point: parse, run the subcommand, and turn expected failures into one-line errors."""
+    """Entry point: parse, run the subcommand, and apply the error policy of :mod:`nodes.cli._errors`.
+
+    Expected failures (bad input, files, memory, devices) are one line on stderr and exit status 1;
+    a bug keeps its traceback, then a line saying it is one, and exit status 70.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
@@ -49,12 +61,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except (ValidationError, FileNotFoundError, FileExistsError, ValueError) as exc:
-        print(f"tactile-field {args.command}: error: {exc}", file=sys.stderr)
-        return 1
     except KeyboardInterrupt:
         print(f"tactile-field {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except Exception as exc:  # noqa: BLE001 - the policy: expected -> one line; a bug -> traceback + a line
+        if is_expected(exc):
+            print(error_line(args.command, exc), file=sys.stderr)
+            return EXIT_FAILURE
+        traceback.print_exc()
+        print(internal_error_line(args.command, exc), file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
 
 
 if __name__ == "__main__":

@@ -41,6 +41,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def _write_synthetic(args: argparse.Namespace) -> Path:
     from nodes.capture import record_stream
+    from nodes.cli._outputs import atomic_output
     from tactile_field_ros.sensors.calibration_data import (
         METADATA_KEY,
         BallPressConfig,
@@ -54,8 +55,9 @@ def _write_synthetic(args: argparse.Namespace) -> Path:
     cfg = BallPressConfig(ball_radius_m=radius, presses=args.presses, seed=args.seed)
     gel = GelSightConfig()
     frames = ball_press_frames(cfg, gel)
-    record_stream(calibration_stream(frames), args.synthetic_ball,
-                  {METADATA_KEY: session_metadata(cfg, frames, gel.p_max)}, overwrite=args.overwrite)
+    with atomic_output(args.synthetic_ball) as partial:
+        record_stream(calibration_stream(frames), partial, {METADATA_KEY: session_metadata(cfg, frames, gel.p_max)},
+                      overwrite=True)
     print(f"wrote {args.synthetic_ball} ({len(frames)} frames, {cfg.presses} presses)")
     return Path(args.synthetic_ball)
 
@@ -63,6 +65,7 @@ def _write_synthetic(args: argparse.Namespace) -> Path:
 def run(args: argparse.Namespace) -> int:
     """Record (optionally), read, fit, save; print the fit report. Exit 0 on success."""
     from nodes.cli._gelsight_io import read_frames, recording_metadata
+    from nodes.cli._outputs import atomic_output, check_output_file
     from tactile_field_ros.sensors.calibration import fit_calibration
     from tactile_field_ros.sensors.calibration_data import METADATA_KEY
 
@@ -72,6 +75,11 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("give either a RECORDING or --synthetic-ball, not both")
     if args.out is None:
         raise ValueError("--out: the calibration file to write is required")
+    check_output_file(args.out)
+    if args.synthetic_ball is not None:
+        check_output_file(args.synthetic_ball)
+        if Path(args.synthetic_ball).exists() and not args.overwrite:
+            raise FileExistsError(f"--synthetic-ball: {args.synthetic_ball} exists (pass --overwrite to replace it)")
     path = _write_synthetic(args) if args.synthetic_ball is not None else Path(args.recording)
     meta = recording_metadata(path, METADATA_KEY) or {}
     radius = args.ball_radius if args.ball_radius is not None else meta.get("ball_radius_m")
@@ -88,7 +96,8 @@ def run(args: argparse.Namespace) -> int:
     press_idx = [i for i in range(n_ref, len(frames)) if not forces_by_stamp or stamps[i] in forces_by_stamp]
     forces = [forces_by_stamp[stamps[i]] for i in press_idx] if forces_by_stamp else None
     calib = fit_calibration(frames[:n_ref], frames[press_idx], float(radius), float(p_max), forces, args.modulus)
-    calib.save(args.out)
+    with atomic_output(args.out) as partial:
+        calib.save(partial)
     summary = {k: v for k, v in calib.report.items() if not isinstance(v, list)}
     print(json.dumps(summary, indent=2, sort_keys=True))
     print(f"wrote {args.out}")

@@ -1,0 +1,94 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""The command-line tool's error policy: which failures are the input's or the machine's, and their one line.
+
+An expected failure (a bad or unreadable file, a full disk, no memory, a device that is not there)
+is the user's to fix, so it becomes one line naming the problem and exit status 1. Anything else is
+a bug in the package: it keeps its traceback, followed by a line saying so, and exit status 70
+(``EX_SOFTWARE`` of sysexits.h) so scripts can tell the two apart.
+
+A helper module (leading underscore: not a subcommand).
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+import zipfile
+import zlib
+
+from tactile_field_ros.validation import ValidationError
+
+#: Exit status of an expected failure (bad input, unreadable or unwritable file, no memory or device).
+EXIT_FAILURE = 1
+#: Exit status of a bug (sysexits.h ``EX_SOFTWARE``).
+EXIT_INTERNAL_ERROR = 70
+#: Exit status after Ctrl-C (128 + SIGINT), as shells report it.
+EXIT_INTERRUPTED = 130
+
+#: Always expected. ValueError covers the package's ValidationError and RecordingError, json and
+#: unicode decoding; OSError covers missing, unreadable, is-a-directory, permission and disk-full.
+_EXPECTED: tuple[type[BaseException], ...] = (
+    ValidationError, ValueError, OSError, MemoryError, EOFError, zipfile.BadZipFile, zlib.error,
+)
+
+#: torch raises a wrong or absent device as a plain RuntimeError/AssertionError; these are its messages.
+_TORCH_DEVICE_MESSAGE = re.compile(
+    r"^(Expected one of .* device type at start of device string"
+    r"|Invalid device string"
+    r"|Torch not compiled with \w+ enabled"
+    r"|No CUDA GPUs are available"
+    r"|Found no NVIDIA driver"
+    r"|CUDA error"
+    r"|Could not run '[^']+' with arguments from the '(?!CPU)\w+' backend)"
+)
+
+
+def _library_errors() -> tuple[type[BaseException], ...]:
+    """Error classes of heavy libraries, looked up only if something already imported them."""
+    found: list[type[BaseException]] = []
+    for module, names in (("yaml", ("YAMLError",)), ("safetensors", ("SafetensorError",)),
+                          ("torch", ("OutOfMemoryError", "AcceleratorError"))):
+        loaded = sys.modules.get(module)
+        for name in names:
+            cls = getattr(loaded, name, None) if loaded is not None else None
+            if isinstance(cls, type) and issubclass(cls, BaseException):
+                found.append(cls)
+    return tuple(found)
+
+
+def is_expected(exc: BaseException) -> bool:
+    """True for a failure of the input, the files or the machine; False for a bug."""
+    if isinstance(exc, _EXPECTED + _library_errors()):
+        return True
+    return ("torch" in sys.modules and isinstance(exc, RuntimeError | AssertionError)
+            and bool(_TORCH_DEVICE_MESSAGE.match(str(exc))))
+
+
+def _describe(exc: BaseException) -> str:
+    """The message of an expected failure, for people: what went wrong, on which file."""
+    if isinstance(exc, OSError) and exc.strerror:
+        names = [str(n) for n in (exc.filename, exc.filename2) if n is not None]
+        return ": ".join([*names, exc.strerror]) if names else exc.strerror
+    text = str(exc)
+    if isinstance(exc, MemoryError):
+        return f"out of memory{': ' + text if text else ''}"
+    if isinstance(exc, EOFError):
+        return f"unexpected end of input{': ' + text if text else ''}"
+    return text or type(exc).__name__
+
+
+def one_line(text: str) -> str:
+    """``text`` with its line breaks (YAML and torch write several) folded into one line."""
+    return re.sub(r"\s*\n\s*", " ", text.strip())
+
+
+def error_line(command: str, exc: BaseException) -> str:
+    """The one line printed for an expected failure of ``command``."""
+    return f"tactile-field {command}: error: {one_line(_describe(exc))}"
+
+
+def internal_error_line(command: str, exc: BaseException) -> str:
+    """The line printed after the traceback of a bug."""
+    return (f"tactile-field {command}: internal error (a bug, not your input): please report it with the "
+            f"traceback above: {type(exc).__name__}: {one_line(str(exc))}")

@@ -1,0 +1,312 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""The CLI's error policy: every subcommand, fed each kind of bad file, fails with one line and no traceback.
+
+Each case runs in-process through ``nodes.cli.main`` (fast); a few run as real processes to prove
+the exit path (status, stderr) that a shell sees, including a permission error and a full disk.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import resource
+import signal
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from nodes import cli
+from nodes.capture import record_stream
+from nodes.cli._errors import EXIT_FAILURE, EXIT_INTERNAL_ERROR, is_expected
+from tactile_field_ros.types import PressureMap
+from tactile_field_ros.validation import ValidationError
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+def _empty(path: Path) -> None:
+    path.write_bytes(b"")
+
+
+def _random(path: Path) -> None:
+    path.write_bytes(np.random.default_rng(14).bytes(4096))
+
+
+def _directory(path: Path) -> None:
+    path.mkdir()
+
+
+def _missing(path: Path) -> None:
+    """Nothing at the path."""
+
+
+def _under_a_file(path: Path) -> None:
+    """The path names an entry inside a regular file: ENOTDIR, which root cannot read past either."""
+    path.parent.mkdir()
+    path.parent.rmdir()
+    path.parent.write_text("not a directory\n")
+
+
+def _symlink_loop(path: Path) -> None:
+    """A link to itself: ELOOP on every open, for root too (chmod 000 does not stop root)."""
+    path.symlink_to(path.name)
+
+
+#: Kind of bad input -> how to make it at a path (name, relative to the case's directory).
+BAD_INPUTS: dict[str, tuple[str, Callable[[Path], None]]] = {
+    "empty": ("input.bin", _empty),
+    "random-bytes": ("input.bin", _random),
+    "directory": ("input.d", _directory),
+    "missing": ("input.bin", _missing),
+    "under-a-file": ("file/input.bin", _under_a_file),
+    "symlink-loop": ("input.bin", _symlink_loop),
+}
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory) -> Path:
+    """A small, valid MCAP file (pressure maps only) for the commands that need one besides the bad input."""
+    path = tmp_path_factory.mktemp("valid") / "pressure.mcap"
+    stamps = [1_000_000_000 + i * 100_000_000 for i in range(3)]
+    record_stream([("gelsight/pressure", t, PressureMap(t, "gelsight_skin", np.zeros((24, 32), np.float32)))
+                   for t in stamps], path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def planner_params(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("valid") / "planner.yaml"
+    path.write_text("planner:\n  ros__parameters:\n    tau: 0.1\n")
+    return path
+
+
+#: Subcommand case -> argv from (bad path, output directory, valid recording, valid parameter file).
+Argv = Callable[[str, Path, Path, Path], list[str]]
+INPUT_CASES: dict[str, Argv] = {
+    "info": lambda p, o, rec, par: ["info", p],
+    "recover": lambda p, o, rec, par: ["recover", p, str(o / "out.mcap")],
+    "run": lambda p, o, rec, par: ["run", p, "--quiet", "--record", str(o / "out.mcap")],
+    "run --recording": lambda p, o, rec, par: ["run", str(par), "--recording", p, "--quiet"],
+    "replay": lambda p, o, rec, par: ["replay", p, "--params", str(par), "--quiet", "--record", str(o / "out.mcap")],
+    "replay --params": lambda p, o, rec, par: ["replay", str(rec), "--params", p, "--quiet"],
+    "calibrate-gelsight": lambda p, o, rec, par: ["calibrate-gelsight", p, "--out", str(o / "cal.safetensors")],
+    "train-pressure": lambda p, o, rec, par: ["train-pressure", "--objects", "0", "--recordings", p,
+                                              "--out", str(o / "unet.safetensors")],
+    "fuse": lambda p, o, rec, par: ["fuse", p, "--out", str(o / "field.npz"), "--quiet"],
+    "build-dataset": lambda p, o, rec, par: ["build-dataset", p, "--out", str(o / "dataset"), "--quiet"],
+    "train": lambda p, o, rec, par: ["train", p, "--out-dir", str(o / "train"), "--no-progress"],
+    "evaluate CHECKPOINT": lambda p, o, rec, par: ["evaluate", p, str(o), "--out", str(o / "eval"), "--quiet"],
+    "evaluate DATASET": lambda p, o, rec, par: ["evaluate", p, "--out", str(o / "eval"), "--quiet"],
+    "plan-eval": lambda p, o, rec, par: ["plan-eval", p, "--out", str(o / "plans"), "--no-figures"],
+}
+
+#: Commands whose bad path is where they write, with the kinds of path they cannot write to: a file
+#: where a directory is wanted, a directory where a file is wanted, a path under a file, a symlink loop.
+NOT_A_DIRECTORY = ("empty", "random-bytes", "under-a-file", "symlink-loop")
+NOT_A_FILE = ("directory", "under-a-file", "symlink-loop")
+OUTPUT_CASES: dict[str, tuple[Argv, tuple[str, ...]]] = {
+    "synth --out": (lambda p, o, rec, par: ["synth", "--out", p, "--views", "2", "--gelsight-frames", "22",
+                                            "--width", "32", "--height", "24", "--no-sheet"], NOT_A_DIRECTORY),
+    "demo --out": (lambda p, o, rec, par: ["demo", "--out", p], NOT_A_DIRECTORY),
+    "calibrate-gelsight --out": (lambda p, o, rec, par: ["calibrate-gelsight", "--synthetic-ball",
+                                                         str(o / "ball.mcap"), "--presses", "2", "--out", p],
+                                 NOT_A_FILE),
+    "calibrate-gelsight --synthetic-ball": (lambda p, o, rec, par: ["calibrate-gelsight", "--synthetic-ball", p,
+                                                                    "--presses", "2", "--out",
+                                                                    str(o / "cal.safetensors")], NOT_A_FILE),
+}
+OUTPUT_TABLE = [(case, kind) for case, (_, kinds) in sorted(OUTPUT_CASES.items()) for kind in kinds]
+
+
+@pytest.fixture(autouse=True)
+def fresh_logging():
+    """``main`` configures logging once per process; give each case a handler on its own captured stderr."""
+    root = logging.getLogger()
+    saved = root.handlers[:]
+    root.handlers.clear()
+    yield
+    root.handlers[:] = saved
+
+
+def _files_under(path: Path) -> set[Path]:
+    return {p for p in path.rglob("*") if p.is_file() and not p.is_symlink()}
+
+
+def _check_one_failure(argv: list[str], case_dir: Path, capsys) -> str:
+    """Run ``argv`` in-process; assert exit 1, one stderr line, no traceback, no file written. Returns the line."""
+    before = _files_under(case_dir)
+    status = cli.main(argv)
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert status == EXIT_FAILURE, (status, captured.err[-2000:])
+    assert len(lines) == 1, captured.err[-2000:]
+    assert "Traceback" not in captured.err and lines[0].startswith(f"tactile-field {argv[0]}: error: ")
+    assert _files_under(case_dir) == before, "a failed command left files behind"
+    return lines[0]
+
+
+@pytest.mark.parametrize("kind", sorted(BAD_INPUTS))
+@pytest.mark.parametrize("case", sorted(INPUT_CASES))
+def test_each_subcommand_refuses_each_bad_input_in_one_line(tmp_path, capsys, recording, planner_params,
+                                                            case: str, kind: str) -> None:
+    name, make = BAD_INPUTS[kind]
+    bad = tmp_path / name
+    make(bad)
+    out = tmp_path / "out"
+    out.mkdir()
+    _check_one_failure(INPUT_CASES[case](str(bad), out, recording, planner_params), tmp_path, capsys)
+
+
+@pytest.mark.parametrize(("case", "kind"), OUTPUT_TABLE)
+def test_each_writing_subcommand_refuses_an_unwritable_output_in_one_line(tmp_path, capsys, recording,
+                                                                          planner_params, case: str,
+                                                                          kind: str) -> None:
+    name, make = BAD_INPUTS[kind]
+    bad = tmp_path / name
+    make(bad)
+    work = tmp_path / "work"
+    work.mkdir()
+    _check_one_failure(OUTPUT_CASES[case][0](str(bad), work, recording, planner_params), tmp_path, capsys)
+
+
+def test_every_subcommand_is_in_the_table() -> None:
+    commands = set(cli.build_parser()._subparsers._group_actions[0].choices)
+    covered = {case.split()[0] for case in (*INPUT_CASES, *OUTPUT_CASES)}
+    assert commands == covered
+
+
+# ----------------------------------------------------------------------------------------------
+# The policy itself
+
+
+def test_expected_failures_and_bugs_are_told_apart() -> None:
+    import safetensors
+    import torch
+    import yaml
+
+    for exc in (ValidationError("x"), ValueError("x"), PermissionError(13, "Permission denied", "f"),
+                IsADirectoryError(21, "Is a directory", "d"), OSError(28, "No space left on device"),
+                MemoryError(), EOFError(), yaml.YAMLError("x"), safetensors.SafetensorError("x"),
+                torch.OutOfMemoryError("x")):
+        assert is_expected(exc), exc
+    for exc in (TypeError("x"), AttributeError("x"), KeyError("x"), RuntimeError("x"), AssertionError("x"),
+                ZeroDivisionError(), IndexError("x")):
+        assert not is_expected(exc), exc
+    for device in ("quantum", "cuda:x"):
+        with pytest.raises(RuntimeError) as raised:
+            torch.zeros(1, device=device)
+        assert is_expected(raised.value), raised.value
+    if not torch.cuda.is_available():
+        with pytest.raises((AssertionError, RuntimeError)) as raised:
+            torch.zeros(1, device="cuda:7")
+        assert is_expected(raised.value), raised.value
+
+
+def _failing_subcommand(monkeypatch, exc: BaseException) -> None:
+    from nodes.cli import info
+
+    def fail(args):
+        raise exc
+
+    monkeypatch.setattr(info, "run", fail)
+
+
+def test_a_bug_keeps_its_traceback_and_says_it_is_one(monkeypatch, capsys) -> None:
+    _failing_subcommand(monkeypatch, AttributeError("'NoneType' object has no attribute 'stamp'"))
+    assert cli.main(["info", "x.mcap"]) == EXIT_INTERNAL_ERROR
+    err = capsys.readouterr().err
+    assert err.startswith("Traceback (most recent call last):")
+    assert err.strip().splitlines()[-1] == ("tactile-field info: internal error (a bug, not your input): please "
+                                            "report it with the traceback above: AttributeError: 'NoneType' "
+                                            "object has no attribute 'stamp'")
+
+
+@pytest.mark.parametrize(("exc", "line"), [
+    (OSError(28, "No space left on device", "/data/out.mcap"), "/data/out.mcap: No space left on device"),
+    (PermissionError(13, "Permission denied", "a", None, "b"), "a: b: Permission denied"),
+    (MemoryError(), "out of memory"),
+    (EOFError(), "unexpected end of input"),
+    (ValidationError("field: bad\n  second line"), "field: bad second line"),
+])
+def test_an_expected_failure_is_one_line(monkeypatch, capsys, exc: BaseException, line: str) -> None:
+    _failing_subcommand(monkeypatch, exc)
+    assert cli.main(["info", "x.mcap"]) == EXIT_FAILURE
+    assert capsys.readouterr().err == f"tactile-field info: error: {line}\n"
+
+
+# ----------------------------------------------------------------------------------------------
+# Real processes: the exit path a shell sees
+
+
+def _cli_process(argv: list[str], *, preexec: Callable[[], None] | None = None,
+                 timeout_s: float = 120.0) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(REPO_ROOT)}
+    return subprocess.run([sys.executable, "-m", "nodes.cli", *argv], capture_output=True, text=True,
+                          timeout=timeout_s, env=env, cwd=REPO_ROOT, preexec_fn=preexec)
+
+
+def _assert_one_line_failure(proc: subprocess.CompletedProcess, command: str) -> str:
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == EXIT_FAILURE, proc.stderr[-2000:]
+    assert len(lines) == 1 and lines[0].startswith(f"tactile-field {command}: error: "), proc.stderr[-2000:]
+    return lines[0]
+
+
+def test_a_process_exits_1_with_one_line_for_a_bad_file(tmp_path) -> None:
+    bad = tmp_path / "params.yaml"
+    _random(bad)
+    line = _assert_one_line_failure(_cli_process(["run", str(bad)]), "run")
+    assert str(bad) in line
+    line = _assert_one_line_failure(_cli_process(["info", str(tmp_path)]), "info")
+    assert str(tmp_path) in line
+
+
+#: prctl(2) option and capability numbers of <linux/prctl.h> and <linux/capability.h>.
+_PR_CAPBSET_DROP = 24
+_CAP_DAC_OVERRIDE, _CAP_DAC_READ_SEARCH = 1, 2
+
+
+def _without_permission_override() -> None:
+    """Drop root's right to ignore file permissions (from the bounding set, so from the exec'd process)."""
+    import ctypes
+
+    libc = ctypes.CDLL(None, use_errno=True)
+    for cap in (_CAP_DAC_OVERRIDE, _CAP_DAC_READ_SEARCH):
+        libc.prctl(_PR_CAPBSET_DROP, cap, 0, 0, 0)
+
+
+def test_an_unreadable_file_is_a_permission_error_line(tmp_path) -> None:
+    """``chmod 000`` stops everyone but root; as root, the command runs without the capability that overrides it."""
+    config = tmp_path / "train.yaml"
+    config.write_text("dataset: nowhere\n")
+    config.chmod(0o000)
+    preexec = _without_permission_override if os.geteuid() == 0 else None
+    probe = subprocess.run([sys.executable, "-c", f"open({str(config)!r}).read()"], capture_output=True,
+                           preexec_fn=preexec, timeout=60)
+    if probe.returncode == 0:
+        pytest.skip("cannot make a file unreadable here (root keeps CAP_DAC_OVERRIDE)")
+    for argv in (["train", str(config)], ["run", str(config)], ["info", str(config)],
+                 ["fuse", str(config), "--out", str(tmp_path / "field.npz")]):
+        line = _assert_one_line_failure(_cli_process(argv, preexec=preexec), argv[0])
+        assert "Permission denied" in line and str(config) in line, line
+    assert not (tmp_path / "field.npz").exists()
+
+
+def _small_file_limit() -> None:
+    """A 64 KiB file-size limit: writes past it fail with EFBIG, as on a full disk (SIGXFSZ ignored)."""
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (64 * 1024, 64 * 1024))
+
+
+def test_a_full_disk_is_one_line_and_leaves_no_partial_recording(tmp_path) -> None:
+    out = tmp_path / "synth"
+    proc = _cli_process(["synth", "--out", str(out), "--views", "2", "--gelsight-frames", "22", "--width", "64",
+                         "--height", "48", "--no-sheet", "--quiet"], preexec=_small_file_limit)
+    line = _assert_one_line_failure(proc, "synth")
+    assert "File too large" in line and str(out) in line
+    assert not list(out.glob("*.mcap*")), sorted(p.name for p in out.iterdir())
