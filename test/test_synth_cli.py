@@ -35,3 +35,67 @@ def test_synth_writes_recordings_and_a_contact_sheet(tmp_path):
 def test_synth_refuses_a_bad_count(tmp_path, capsys):
     assert cli.main(["synth", "--objects", "0", "--out", str(tmp_path)]) == 1
     assert "--objects" in capsys.readouterr().err
+
+
+def test_synth_refuses_a_huge_image_before_allocating(tmp_path, capsys):
+    out = tmp_path / "out"
+    for option, value in (("--width", "100000"), ("--height", "5000"), ("--views", "100000000"),
+                          ("--gelsight-frames", "10000000000")):
+        assert cli.main(["synth", "--out", str(out), option, value]) == 1
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "expected an integer in [1, " in err[0] and value in err[0], err
+    assert not out.exists()
+
+
+def test_synth_refuses_to_replace_a_recording_without_overwrite(tmp_path, capsys):
+    args = ["synth", "--out", str(tmp_path), "--views", "2", "--gelsight-frames", "22", "--width", "32",
+            "--height", "24", "--no-sheet", "--quiet", "--kind", "heavy"]
+    assert cli.main(args) == 0
+    (recording,) = tmp_path.glob("*.mcap")
+    before = recording.read_bytes()
+    capsys.readouterr()
+    assert cli.main(args) == 1
+    assert f"{recording} exists (pass --overwrite" in capsys.readouterr().err
+    assert recording.read_bytes() == before and not list(tmp_path.glob("*partial*"))
+
+
+def test_synth_streams_a_billion_objects_one_at_a_time(tmp_path):
+    """The first recording appears at once (nothing is built ahead); Ctrl-C leaves only complete files."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    from msg_adapters.recording.reader import open_recording
+
+    repo = Path(__file__).resolve().parents[1]
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "nodes.cli", "synth", "--objects", "1000000000", "--out", str(out), "--views", "2",
+         "--gelsight-frames", "22", "--width", "32", "--height", "24", "--quiet"],
+        cwd=repo, env={**os.environ, "PYTHONPATH": str(repo)}, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True)
+    try:
+        deadline = time.monotonic() + 120.0
+        while len(list(out.glob("*.json"))) < 2 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.05)
+        assert len(list(out.glob("*.json"))) >= 2, "no recording within 120 s"
+        proc.send_signal(signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 130 and stderr.strip().splitlines() == ["tactile-field synth: interrupted"], stderr
+    written = [line.removeprefix("wrote ") for line in stdout.splitlines()]
+    recordings = {str(p) for p in out.glob("*.mcap")}
+    # every printed recording is there, plus at most one whose .json the interrupt beat
+    assert set(written) <= recordings and len(recordings - set(written)) <= 1
+    assert {p.stem for p in out.glob("*.json")} >= {p.removesuffix(".mcap").rsplit("/", 1)[1] for p in written}
+    assert not [p for p in out.iterdir() if "partial" in p.name]
+    assert not (out / "contact_sheet.png").exists()  # the sheet comes after the last object
+    for path in recordings:
+        rec = open_recording(path)
+        assert rec.message_count() > 0 and "gelsight/image_raw" in {t.name.lstrip("/") for t in rec.topics()}

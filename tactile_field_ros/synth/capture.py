@@ -56,6 +56,12 @@ OBJECT_FRAME = "object"
 GELSIGHT_PERIOD_NS = int(round(1e9 / mini.FRAME_RATE_HZ))
 #: 2026-01-01T00:00:00Z: a realistic epoch, so stamps look like a real recording's.
 DEFAULT_START_NS = 1_767_225_600 * 1_000_000_000
+#: Upper bounds of a capture, checked before anything is allocated: a typo (``--width 100000``) must be
+#: refused, not become a 100000-pixel-wide render. Far above the paper's protocol (640x480, 70 views,
+#: 7000 frames) and the D435's largest colour mode (1920x1080).
+MAX_IMAGE_SIDE = 4096
+MAX_VIEWS = 10_000
+MAX_GELSIGHT_FRAMES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -84,10 +90,11 @@ class CaptureConfig:
     workers: int = 1
 
     def __post_init__(self) -> None:
-        for name in ("views", "image_width", "image_height", "gelsight_frames"):
+        for name, most in (("views", MAX_VIEWS), ("image_width", MAX_IMAGE_SIDE), ("image_height", MAX_IMAGE_SIDE),
+                           ("gelsight_frames", MAX_GELSIGHT_FRAMES)):
             value = getattr(self, name)
-            if not isinstance(value, int | np.integer) or value <= 0:
-                raise ValueError(f"CaptureConfig.{name}: expected a positive integer, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or not 0 < value <= most:
+                raise ValueError(f"CaptureConfig.{name}: expected an integer in [1, {most}], got {value!r}")
         if not isinstance(self.workers, int) or self.workers < 1:
             raise ValueError(f"CaptureConfig.workers: expected an integer >= 1, got {self.workers!r}")
         if self.seed < 0:

@@ -21,8 +21,11 @@ from tactile_field_ros.synth.capture import CapturePlan  # noqa: E402
 from tactile_field_ros.synth.gelsight_sim import TactileImager, skin_pressure  # noqa: E402
 from tactile_field_ros.synth.render import render_view  # noqa: E402
 
+#: One row of the sheet: render, tactile image, pressure map and caption.
+SheetRow = tuple[np.ndarray, np.ndarray, np.ndarray, str]
 
-def sheet_row(plan: CapturePlan, width: int = 320, height: int = 240) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
+
+def sheet_row(plan: CapturePlan, width: int = 320, height: int = 240) -> SheetRow:
     """Render, tactile image and pressure map of the capture's strongest press, plus a caption."""
     intr = plan.intrinsics.scaled(width, height) if (plan.intrinsics.width, plan.intrinsics.height) != (
         width, height) else plan.intrinsics
@@ -44,12 +47,18 @@ def sheet_row(plan: CapturePlan, width: int = 320, height: int = 240) -> tuple[n
 
 def write_contact_sheet(plans: Sequence[CapturePlan], path: str | Path) -> Path:
     """Write one row per capture (render | tactile image | pressure 24x32) to a PNG at ``path``."""
-    if not plans:
+    return draw_contact_sheet([sheet_row(plan) for plan in plans], path)
+
+
+def draw_contact_sheet(rows: Sequence[SheetRow], path: str | Path) -> Path:
+    """Write rows made by :func:`sheet_row` to a PNG at ``path``.
+
+    Separate from the captures so a caller streaming many objects keeps a row each, not a whole plan.
+    """
+    if not rows:
         raise ValueError("write_contact_sheet: no captures to show")
-    rows = len(plans)
-    fig, axes = plt.subplots(rows, 3, figsize=(11, 3.0 * rows), squeeze=False)
-    for r, plan in enumerate(plans):
-        rgb, tactile, pressure, caption = sheet_row(plan)
+    fig, axes = plt.subplots(len(rows), 3, figsize=(11, 3.0 * len(rows)), squeeze=False)
+    for r, (rgb, tactile, pressure, caption) in enumerate(rows):
         axes[r, 0].imshow(rgb)
         axes[r, 0].set_title(caption, fontsize=8)
         axes[r, 1].imshow(tactile)

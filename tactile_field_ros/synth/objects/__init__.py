@@ -2,12 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """Procedural objects of the paper's three kinds, reproducible from a seed.
 
-``make_object(kind, seed)`` always builds the same object for the same arguments; ``make_objects``
-walks through the designs of a kind so a small set is already varied.
+``make_object(kind, seed)`` always builds the same object for the same arguments; ``iter_objects``
+(and ``make_objects``, its list) walks through the designs of a kind so a small set is already varied.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import replace
 
 import numpy as np
@@ -16,7 +17,7 @@ from tactile_field_ros.synth.objects import heavy, light, plants
 from tactile_field_ros.synth.objects.base import KINDS, SynthObject
 from tactile_field_ros.synth.sdf import Placed
 
-__all__ = ["DESIGNS", "KINDS", "SynthObject", "make_object", "make_objects"]
+__all__ = ["DESIGNS", "KINDS", "SynthObject", "iter_objects", "make_object", "make_objects"]
 
 DESIGNS = {"plant": plants.DESIGNS, "light": light.DESIGNS, "heavy": heavy.DESIGNS}
 
@@ -53,18 +54,24 @@ def _standing_on_table(obj: SynthObject) -> SynthObject:
     return replace(obj, parts=parts, extra={})
 
 
-def make_objects(count: int, kind: str = "all", seed: int = 0) -> list[SynthObject]:
-    """``count`` objects of ``kind`` (or of all kinds in turn), cycling through the designs.
+def iter_objects(count: int, kind: str = "all", seed: int = 0) -> Iterator[SynthObject]:
+    """``count`` objects of ``kind`` (or of all kinds in turn), cycling through the designs, built one at a time.
 
-    Object ``i`` gets seed ``seed + i`` and design number ``(seed + i) mod n_designs`` of its kind.
+    Object ``i`` gets seed ``seed + i`` and design number ``(seed + i) mod n_designs`` of its kind. A
+    generator, so a caller asking for a billion objects holds one at a time and gets the first at once.
     """
-    if count < 0:
-        raise ValueError(f"count: must be >= 0, got {count}")
+    if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 0:
+        raise ValueError(f"count: must be an integer >= 0, got {count!r}")
+    if kind != "all" and kind not in DESIGNS:
+        raise ValueError(f"kind: expected 'all' or one of {sorted(DESIGNS)}, got {kind!r}")
     kinds = list(KINDS) if kind == "all" else [kind]
-    out = []
     for i in range(count):
         k = kinds[i % len(kinds)]
         names = sorted(DESIGNS[k])
         s = seed + i
-        out.append(make_object(k, s, names[(s // len(kinds) if kind == "all" else s) % len(names)]))
-    return out
+        yield make_object(k, s, names[(s // len(kinds) if kind == "all" else s) % len(names)])
+
+
+def make_objects(count: int, kind: str = "all", seed: int = 0) -> list[SynthObject]:
+    """The objects of :func:`iter_objects` as a list (for small counts)."""
+    return list(iter_objects(count, kind, seed))
