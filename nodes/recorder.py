@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from msg_adapters import registry
+from msg_adapters.recording.topic_names import root_qualified, root_qualified_set
 from msg_adapters.recording.writer import McapRecorder
 from nodes.component import param
 from nodes.local_host import RawMessage
@@ -41,7 +42,8 @@ class RecorderSink:
         overwrite: bool = False,
         **recorder_options: Any,
     ) -> None:
-        self.topics = None if topics is None else set(topics)
+        # Fully qualified, as rosbag2 records them; a relative name given here is in the root namespace.
+        self.topics = None if topics is None else root_qualified_set(topics)
         self._qos_of = qos_of
         self.recorder = McapRecorder(path, metadata=metadata, overwrite=overwrite, **recorder_options)
         self._declared: set[str] = set()
@@ -49,10 +51,11 @@ class RecorderSink:
 
     def wants(self, topic: str) -> bool:
         """Record everything, or only the configured topics."""
-        return self.topics is None or topic in self.topics
+        return self.topics is None or root_qualified(topic) in self.topics
 
     def declare(self, topic: str, typename: str, qos: str | None = None) -> None:
         """Declare a topic up front, so it is listed even if it never carries a message."""
+        topic = root_qualified(topic)
         if topic in self._declared:
             return
         if qos is None:
@@ -63,6 +66,7 @@ class RecorderSink:
 
     def write(self, topic: str, typename: str, stamp_ns: int, payload: Any) -> None:
         """Serialize (or copy) one message into the recording."""
+        topic = root_qualified(topic)
         self.declare(topic, typename)
         data = payload.data if isinstance(payload, RawMessage) else registry.encode(payload, typename)
         self.recorder.write(topic, stamp_ns, data)
@@ -97,7 +101,8 @@ def make_recorder_node(**node_kwargs: Any) -> Any:
             super().__init__("recorder", **node_kwargs)
             self.parameters = ParameterBinding(self, RecorderParams)
             p = self.parameters.params
-            self.wanted = {t.strip() for t in p.topics.split(",") if t.strip()}
+            # As rcl resolves them for this node (relative names under its namespace), like ros2 bag record.
+            self.wanted = {self.resolve_topic_name(t.strip()) for t in p.topics.split(",") if t.strip()}
             self.recorder = McapRecorder(p.path)
             self.parameters.declare(on_change=lambda params: None)
             self.guard = HandlerGuard(self.get_logger())
