@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from nodes.evaluate import DEFAULT_BASELINE, DEFAULT_OURS
+from nodes.evaluate import DEFAULT_BASELINE, DEFAULT_OURS, SCENE_SEGMENTATIONS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -33,6 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="density level of the baseline's occupancy (default: chosen on training objects)")
     p.add_argument("--exact", action="store_true", help="exact object-frame queries (about 4x slower)")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    p.add_argument("--scene-segmentation", default="grabcut", choices=SCENE_SEGMENTATIONS,
+                   help="also predict from each view re-rendered on its table and segmented this way (synthetic "
+                        "held-out objects; rows ours_scene, ours_scene_raw); none: skip (default grabcut)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -44,9 +47,14 @@ def run(args: argparse.Namespace) -> int:
 
     params = EvalParams(baseline=None if args.baseline.lower() == "none" else args.baseline, views=args.views,
                         taus=tuple(args.taus) if args.taus else EVAL_TAUS, occupancy_sigma=args.occupancy_sigma,
-                        exact=args.exact, workers=args.workers, objects=args.objects)
+                        exact=args.exact, workers=args.workers, objects=args.objects,
+                        scene_segmentation=args.scene_segmentation)
     report = evaluate(args.checkpoint, args.dataset, args.out, params, progress=not args.quiet)
     print(report["table1"])
+    scene = report["scene_inputs"]
+    print(f"\nours from scene-background inputs ({scene['segmentation']}; mask IoU mean "
+          f"{scene['mask_iou']['mean']:.3f}, min {scene['mask_iou']['min']:.3f}):\n{scene['table']}"
+          if "table" in scene else f"scene-background rows: skipped ({scene['skipped']})")
     t = report["timing_s"]
     print(f"{len(report['objects'])} objects x {report['views_per_object']} views, "
           f"occupancy level sigma = {report['occupancy']['sigma_threshold']}; {t['total']:.1f} s "

@@ -115,3 +115,28 @@ def format_table1(summary: Mapping[str, Mapping], order: Iterable[str] = ("ours"
 def json_ready(summary: Mapping[str, Mapping]) -> dict[str, dict]:
     """The summary with tau keys as strings (JSON object keys)."""
     return {m: {**s, "per_tau": {f"{t:g}": v for t, v in s["per_tau"].items()}} for m, s in summary.items()}
+
+
+#: The scene-background rows beside the white-background one: the same network, the same views, another input.
+SCENE_ROWS: tuple[tuple[str, str], ...] = (("ours", "white background (segmented render)"),
+                                           ("ours_scene", "scene, segmented"),
+                                           ("ours_scene_raw", "scene, not segmented"))
+
+
+def format_scene_table(summary: Mapping[str, Mapping], reference: str = "ours") -> str:
+    """A Markdown table of ours from white-background and scene-background inputs, each metric / the white row's.
+
+    A live camera's input reaches the white-background numbers only when segmentation gives the network
+    what it was trained on; the unsegmented row shows what is lost without it.
+    """
+    if reference not in summary:
+        raise ValidationError(f"summary: no method {reference!r}")
+    ref = summary[reference]["mean"]
+    lines = ["| input | IoU ↑ | Chamfer ↓ | F1@0.05 ↑ | pairs |", "|---|---|---|---|---|"]
+    for name, label in SCENE_ROWS:
+        if name not in summary:
+            continue
+        m = summary[name]["mean"]
+        cells = [f"{m[k]:.4f} ({m[k] / ref[k]:.2f}x)" if ref[k] > 0 else f"{m[k]:.4f}" for k in METRIC_KEYS]
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {summary[name]['pairs']} |")
+    return "\n".join(lines)
