@@ -21,9 +21,15 @@ import pytest
 import zstandard
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
-from mcap.records import Chunk, DataEnd, Header
+from mcap.records import Channel, Chunk, DataEnd, Header, Message, Schema
 
-from msg_adapters.recording import McapRecorder, McapRecording, RecordingError, open_recording
+from msg_adapters.recording import (
+    McapRecorder,
+    McapRecording,
+    RecordingError,
+    UnsupportedSchemaError,
+    open_recording,
+)
 from msg_adapters.recording.lexer import MAGIC, LexResult, lex_file
 from nodes.cli import main as cli_main
 from nodes.replay import replay_source
@@ -318,3 +324,24 @@ def test_a_malformed_metadata_yaml_is_one_clear_error(tmp_path, capsys, text):
         open_recording(bag)
     code, _, err = _cli(["info", str(bag)], capsys)
     assert code == 1 and "malformed bag metadata" in err and len(err.strip().splitlines()) == 1
+
+
+# -- schemas --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("schema", [None, Schema(id=1, name="std_msgs/msg/String", encoding="ros2msg",
+                                                  data=b"string data\xff\xfe")])
+def test_a_missing_or_garbled_schema_is_an_unsupported_schema(tmp_path, schema):
+    builder = RecordBuilder()
+    Header(profile="ros2", library="test").write(builder)
+    if schema is not None:
+        schema.write(builder)
+    Channel(id=1, topic="/s", message_encoding="cdr", schema_id=1, metadata={}).write(builder)
+    Message(channel_id=1, sequence=0, log_time=1, publish_time=1, data=b"\x00\x01\x00\x00\x02\x00\x00\x00a\x00").write(
+        builder)
+    path = tmp_path / "schema.mcap"
+    path.write_bytes(MAGIC + builder.end())
+    rec = McapRecording(path)
+    assert [m.data for m in rec.messages()] == [b"\x00\x01\x00\x00\x02\x00\x00\x00a\x00"]  # raw bytes stay readable
+    with pytest.raises(UnsupportedSchemaError, match="schema"):
+        next(rec.decoded())
+    assert list(rec.decoded(skip_unsupported=True)) == []

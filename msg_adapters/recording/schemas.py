@@ -81,11 +81,22 @@ def _type_refs(spec: Any) -> list[str]:
     return []
 
 
+def _is_jazzy_type(typename: str) -> bool:
+    """Whether the Jazzy store knows ``typename``.
+
+    A name that is no type name at all (a garbled schema, or ``''`` for a missing one) is not known.
+    """
+    try:
+        return ts.has_type(typename)
+    except ValueError:  # normalize_typename's refusal of a malformed name
+        return False
+
+
 @lru_cache(maxsize=256)
 def _decoder(name: str, encoding: str, text: str) -> tuple[Typestore, str]:
     typename = ts.normalize_typename(name) if name.count("/") == 1 else name
-    if encoding in ("", "unknown") or (not text.strip() and ts.has_type(typename)):
-        if ts.has_type(typename):
+    if encoding in ("", "unknown") or (not text.strip() and _is_jazzy_type(typename)):
+        if _is_jazzy_type(typename):
             return ts.TYPESTORE, ts.normalize_typename(typename)
         raise UnsupportedSchemaError(f"schema {name!r}: no definition in the file and not a Jazzy type")
     if encoding == "ros2msg" and not text.strip():
