@@ -12,10 +12,12 @@ from __future__ import annotations
 
 import re
 import shutil
+import socket
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from launch_runner import run_launch_test
 from ros2_support import Finished, RosProcess, run_bounded
 
@@ -110,3 +112,35 @@ def test_rviz_argument_starts_rviz2_only_when_asked(ros2_install: dict[str, str]
         asked = run_bounded(["ros2", "launch", "tactile_field_ros", "viewers.launch.py", "rviz:=true"],
                             ros2_install, timeout_s=60)
         assert "package 'rviz2' not found" in asked.output, asked.output
+
+
+def free_udp_port() -> int:
+    """A loopback UDP port nothing is bound to now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def write_capture_graph(inputs: Path) -> Path:
+    """capture.yaml for this machine: the synthetic camera, the relay on loopback, the test's files."""
+    from nodes.fuse import recording_metadata
+
+    offset = int(recording_metadata(inputs / "capture.mcap")["mocap"]["clock_offset_ns"])
+    graph = {
+        "camera": {"source": "synthetic", "synthetic_kind": "plant", "synthetic_seed": 1, "width": 64,
+                   "height": 48, "rate_hz": 2.0},
+        "gelsight": {"source": "topic", "estimator": "classical", "calibration_file": str(inputs / CALIBRATION)},
+        "mocap_relay": {"local_address": "127.0.0.1", "data_port": free_udp_port(), "use_multicast": False,
+                        "stamp_source": "natnet"},
+        "tactile_fusion": {"grid_size": 32, "density_file": str(inputs / DENSITY), "clock_offset_ns": offset,
+                           "field_every_n_frames": 10},
+    }
+    path = inputs / "capture_graph.yaml"
+    path.write_text(yaml.safe_dump({name: {"ros__parameters": values} for name, values in graph.items()}))
+    return path
+
+
+def test_capture_launch_records_what_the_graph_publishes(ros2_install: dict[str, str], capture_inputs: Path) -> None:
+    """capture.launch.py record:=...: NatNet over UDP and GelSight images in, a readable MCAP of the graph out."""
+    write_capture_graph(capture_inputs)
+    run_launch_test("capture_launch_test.py", ros2_install, capture_inputs, timeout_s=300)
