@@ -56,6 +56,9 @@ class ModelConfig:
     transformer_heads: int = 4
     triplane_low_res: int = 16
     triplane_dim: int = 32
+    # the deconvolution's factor from token grid to planes (kernel = stride); OpenLRM's is 2. A larger one gives
+    # finer planes for the same number of transformer tokens (the transformer's cost stays put)
+    triplane_upsample: int = 2
     # camera-projection prior on the cross-attention (projection_bias.py), in patch units; 0 = off (OpenLRM)
     cross_attn_projection_sigma: float = 0.0
     # OSG-style triplane decoder: 4 linear layers, output (sigma, rgb)
@@ -78,6 +81,7 @@ class ModelConfig:
         positive = [
             "image_size", "patch_size", "encoder_dim", "encoder_layers", "encoder_heads", "camera_dim",
             "transformer_dim", "transformer_layers", "transformer_heads", "triplane_low_res", "triplane_dim",
+            "triplane_upsample",
             "decoder_hidden", "decoder_layers", "samples_per_ray",
         ]
         for key in positive:
@@ -109,8 +113,8 @@ class ModelConfig:
 
     @property
     def triplane_high_res(self) -> int:
-        """Resolution after the x2 deconvolution upsampler."""
-        return 2 * self.triplane_low_res
+        """Resolution after the deconvolution upsampler (x2 in OpenLRM)."""
+        return self.triplane_upsample * self.triplane_low_res
 
     @property
     def patch_grid(self) -> int:

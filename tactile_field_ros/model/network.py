@@ -40,7 +40,8 @@ class TactileLRM(nn.Module):
         self.pos_embed = nn.Parameter(torch.randn(1, n_tokens, cfg.transformer_dim) * cfg.transformer_dim ** -0.5)
         self.transformer = TriplaneTransformer(cfg.transformer_dim, cfg.transformer_layers, cfg.transformer_heads,
                                                cfg.encoder_dim, cfg.camera_dim)
-        self.upsampler = nn.ConvTranspose2d(cfg.transformer_dim, cfg.triplane_dim, kernel_size=2, stride=2)
+        self.upsampler = nn.ConvTranspose2d(cfg.transformer_dim, cfg.triplane_dim, kernel_size=cfg.triplane_upsample,
+                                            stride=cfg.triplane_upsample)
         self.synthesizer = Synthesizer(cfg.triplane_dim, cfg.decoder_hidden, cfg.decoder_layers)
 
     # --- image -> triplanes -------------------------------------------------------------------------------
@@ -63,7 +64,7 @@ class TactileLRM(nn.Module):
         return self.transformer(x, image_tokens, cond, bias)
 
     def upsample(self, tokens: torch.Tensor) -> torch.Tensor:
-        """(N, 3*h*w, D) plane-major tokens -> planes (N, 3, C, 2h, 2w)."""
+        """(N, 3*h*w, D) plane-major tokens -> planes (N, 3, C, u*h, u*w), u = ``triplane_upsample`` (2)."""
         n, _, d = tokens.shape
         r = self.config.triplane_low_res
         x = tokens.reshape(n, 3, r, r, d).permute(0, 1, 4, 2, 3).reshape(n * 3, d, r, r)
@@ -71,7 +72,7 @@ class TactileLRM(nn.Module):
         return x.reshape(n, 3, *x.shape[1:])
 
     def forward_planes(self, image: torch.Tensor, camera: torch.Tensor) -> torch.Tensor:
-        """Image (N, 3, H, W) and normalized 16-d camera (N, 16) -> triplanes (N, 3, C, 2r, 2r)."""
+        """Image (N, 3, H, W) and normalized 16-d camera (N, 16) -> triplanes (N, 3, C, u*r, u*r)."""
         return self.upsample(self.triplane_tokens(self.encode_image(image), camera))
 
     # --- triplanes -> field / colour ----------------------------------------------------------------------

@@ -78,6 +78,8 @@ class TrainConfig:
     max_minutes: float | None = None  # wall-clock budget; stops after the step that exceeds it
     lr_schedule: str = "steps"  # "steps": cosine over the planned steps; "time": cosine over max_minutes of wall time
     checkpoint_every: int = 1  # epochs
+    keep_checkpoints: bool = False  # also keep every checkpoint as checkpoints/step_<step> (learning curves)
+    views: list[int] | None = None  # source views of every training object (None: all; [0]: one view)
     resume: bool | str = False  # True: out_dir/checkpoints/last; or an explicit checkpoint
     log_every: int = 1
     name: str = "model"
@@ -97,6 +99,12 @@ class TrainConfig:
             raise ValidationError("train config lr_schedule: 'time' needs a positive max_minutes")
         if not (self.lr > 0 and 0 < self.lr_min <= self.lr):
             raise ValidationError(f"train config lr/lr_min: need 0 < lr_min <= lr, got {self.lr}, {self.lr_min}")
+        if self.views is not None:
+            if not (isinstance(self.views, list | tuple) and self.views
+                    and all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in self.views)):
+                raise ValidationError(f"train config views: expected a non-empty list of view indices >= 0, got "
+                                      f"{self.views!r}")
+            self.views = list(self.views)
         self.betas = tuple(self.betas)  # type: ignore[assignment]
         self.bg_color = tuple(self.bg_color)  # type: ignore[assignment]
         known = {f.name for f in fields(LossWeights)}
@@ -315,7 +323,9 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
     data = TactileFieldDataset(cfg.dataset, "train", side_views=cfg.side_views,
                                voxel_samples=cfg.voxel_samples if cfg.mode == "tactile" else 1,
                                object_fraction=cfg.object_fraction, seed=cfg.seed,
-                               contact_fraction=cfg.contact_fraction, contact_eps=weights.eps)
+                               contact_fraction=cfg.contact_fraction, contact_eps=weights.eps, views=cfg.views)
+    if cfg.views is not None and max(cfg.views) >= data.n_views:
+        raise ValidationError(f"train config views: view {max(cfg.views)} is not among the dataset's {data.n_views}")
     sampler = DistributedSampler(data, num_replicas=world, rank=rank, shuffle=True, seed=cfg.seed,
                                  drop_last=True) if distributed else None
     loader = DataLoader(data, batch_size=cfg.batch_size, shuffle=False if sampler else True,
@@ -396,8 +406,10 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
                 break
         done_epoch = epoch + (0 if stop and step % steps_per_epoch else 1)
         if is_main and ((epoch + 1) % cfg.checkpoint_every == 0 or stop):
-            save_checkpoint(ckpt_dir / "last", model, optimizer=optimizer,
-                            train_state={"epoch": done_epoch, "step": step, "mode": cfg.mode})
+            state = {"epoch": done_epoch, "step": step, "mode": cfg.mode}
+            save_checkpoint(ckpt_dir / "last", model, optimizer=optimizer, train_state=state)
+            if cfg.keep_checkpoints:  # weights only: a learning curve reads them, a resume uses last
+                save_checkpoint(ckpt_dir / f"step_{step:07d}", model, train_state=state)
     bar.close()
     final = out_dir / cfg.name
     if is_main:
