@@ -203,7 +203,7 @@ def test_run_with_duration_inf_runs_until_the_recordings_end(tmp_path, capsys) -
     assert "nodes: planner" in capsys.readouterr().out
     from msg_adapters.recording.reader import open_recording
 
-    assert {t.name: t.count for t in open_recording(out).topics()}["gelsight/pressure"] == 5
+    assert {t.name: t.count for t in open_recording(out).topics()}["/gelsight/pressure"] == 5
 
 
 def test_run_graph_refuses_a_float_duration(tmp_path) -> None:
