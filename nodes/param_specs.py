@@ -129,13 +129,13 @@ def coerce(spec: ParamSpec, type_id: int, value: Any) -> Any:
     if spec.type_id == DOUBLE_ARRAY and type_id == INTEGER_ARRAY:
         return [float(v) for v in value]
     if type_id != spec.type_id:
-        shown = "no value" if type_id == NOT_SET else f"{TYPE_NAMES.get(type_id, type_id)} {_plain(value)!r}"
+        shown = "no value" if type_id == NOT_SET else f"{TYPE_NAMES.get(type_id, type_id)} {plain(value)!r}"
         raise ValidationError(f"parameter {spec.name!r}: expected {spec.type_name}, got {shown}")
-    return _plain(value)
+    return plain(value)
 
 
-def _plain(value: Any) -> Any:
-    """array.array / tuple values as plain lists."""
+def plain(value: Any) -> Any:
+    """array.array / tuple values (as rclpy hands out arrays) as plain lists; scalars as they are."""
     if isinstance(value, str | bytes) or not hasattr(value, "__iter__"):
         return value
     return list(value)

@@ -36,7 +36,7 @@ from msg_adapters.recording.errors import RecordingError
 from msg_adapters.typestore import msg_class
 from nodes.component import Component, params_from_mapping
 from nodes.handler_policy import is_input_error, reason
-from nodes.param_specs import ParamSpec, coerce, is_ros_own, param_specs, ros_value
+from nodes.param_specs import ParamSpec, coerce, is_ros_own, param_specs, plain, ros_value
 from tactile_field_ros.validation import ValidationError
 
 #: QoS of each port class (DESIGN §3): sensor streams are best effort, fields are latched.
@@ -198,7 +198,7 @@ class ParameterBinding:
             return SetParametersResult(successful=True)
         current = {name: getattr(self.params, name) for name in self.specs}
         try:
-            self._pending = params_from_mapping(self.params_cls, {**current, **_plain_values(ours)})
+            self._pending = params_from_mapping(self.params_cls, {**current, **{k: plain(v) for k, v in ours.items()}})
         except ValidationError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
@@ -210,15 +210,14 @@ class ParameterBinding:
 
 
 def _widen(spec: ParamSpec, type_id: int, value: Any) -> Any:
-    """An override's value widened to the declared type where that is lossless, else as it came."""
+    """An override's value widened to the declared type where lossless, else as it came.
+
+    A value left as it came is then refused by ``params_from_mapping``, in the local host's words.
+    """
     try:
         return coerce(spec, type_id, value)
     except ValidationError:
-        return list(value) if hasattr(value, "__iter__") and not isinstance(value, str) else value
-
-
-def _plain_values(values: dict[str, Any]) -> dict[str, Any]:
-    return {k: list(v) if hasattr(v, "__iter__") and not isinstance(v, str) else v for k, v in values.items()}
+        return plain(value)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -289,10 +288,10 @@ def make_node(component_cls: type[Component], node_name: str | None = None, **no
                                    f"{len(self._pubs)} publisher(s), timer {period or 'none'}")
 
         def _set_component_params(self, params: Any) -> None:
-            self.component.params = params
+            old, self.component.params = self.component.params, params
             self.get_logger().info("parameters changed: " + ", ".join(
                 f"{f.name}={getattr(params, f.name)!r}" for f in dataclasses.fields(params)
-                if self.parameters.specs[f.name].live))
+                if getattr(params, f.name) != getattr(old, f.name)))
 
         def _on_timer(self) -> None:
             self.guard.call("<timer>", self.component.on_timer, self.get_clock().now().nanoseconds)

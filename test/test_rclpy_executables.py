@@ -104,6 +104,8 @@ def check_node_matches_docs(env: dict[str, str], exe: str, namespace: str) -> No
         assert ("Read only" in got) == (not spec.live), (exe, spec.name, got)
         if not spec.live:
             assert READ_ONLY_NOTE in got["Description"]
+        if spec.choices:
+            assert got["Additional constraints"] == "one of: " + ", ".join(map(str, spec.choices)), (exe, got)
         if spec.ros_range is not None:
             assert float(got["Min value"]) == pytest.approx(spec.ros_range[0]), (exe, spec.name, got)
             assert float(got["Max value"]) == pytest.approx(spec.ros_range[1]), (exe, spec.name, got)

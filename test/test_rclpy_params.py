@@ -137,7 +137,8 @@ def test_a_wildcard_block_applies_in_both_hosts(ros_context, tmp_path: Path) -> 
     path.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"tau": 0.2}},
                                     "planner": {"ros__parameters": {"time_limit": 2}}}))
     assert _same_outcome(ros_context, path, "planner")[0] == "accept"
-    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"tau": 7}}}))
+    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"tau": 7}},
+                                    "planner": {"ros__parameters": {"seed": 3}}}))
     assert _same_outcome(ros_context, path, "planner")[0].startswith("refuse")
 
 
