@@ -149,7 +149,8 @@ def grabcut_seeded(rgb: np.ndarray, seeds: np.ndarray, *, work_px: int = DEFAULT
     fg = ((labels == cv2.GC_FGD) | (labels == cv2.GC_PR_FGD)).astype(np.float32)
     if scale < 1.0:
         fg = cv2.resize(fg, (cw, ch), interpolation=cv2.INTER_LINEAR)
-    out[rs, cs] = (fg >= 0.5) & (crop_seeds != cv2.GC_BGD)
+    # sure labels hold at full resolution, whatever the scaled cut made of them
+    out[rs, cs] = ((fg >= 0.5) & (crop_seeds != cv2.GC_BGD)) | (crop_seeds == cv2.GC_FGD)
     return out
 
 
@@ -216,8 +217,8 @@ def depth_grabcut_mask(rgb: np.ndarray, depth: np.ndarray, box: ObjectBox, camer
     """The object's mask from depth verdicts as GrabCut seeds, inside the projected box; None without a prior.
 
     Depth decides where it can (inside the box: sure object; outside: sure background), colour decides
-    the rest: pixels without a reading, the floor band, and a one-pixel seam along every depth verdict's
-    edge, where a real depth camera's edge pixels are least trustworthy.
+    the rest: pixels without a reading and the floor band. (Letting colour also decide a seam along the
+    depth verdicts' edges scored worse on blurred renders: 0.962 against 0.983 mean IoU, bench/segmentation.py.)
     """
     import cv2
 
@@ -229,10 +230,9 @@ def depth_grabcut_mask(rgb: np.ndarray, depth: np.ndarray, box: ObjectBox, camer
     if labels.shape != image.shape[:2]:
         raise ValidationError(f"depth: shape {labels.shape} is not the colour image's {image.shape[:2]} "
                               "(needs depth aligned to colour)")
-    seam = np.ones((3, 3), np.uint8)
     seeds = np.full(labels.shape, cv2.GC_PR_FGD, np.uint8)
-    seeds[cv2.erode((labels == 1).astype(np.uint8), seam).astype(bool)] = cv2.GC_FGD
-    seeds[cv2.erode((labels == 0).astype(np.uint8), seam).astype(bool)] = cv2.GC_BGD
+    seeds[labels == 1] = cv2.GC_FGD
+    seeds[labels == 0] = cv2.GC_BGD
     seeds[~prior] = cv2.GC_BGD
     return grabcut_seeded(image, seeds, work_px=work_px, iterations=iterations)
 
