@@ -9,7 +9,8 @@ Run as a script it is a small rclpy process of the test's own, in the test's ROS
 ``publish`` offers one topic per port QoS class of the package with exactly the profiles the rclpy
 host gives those classes (so what rosbag2 records from it is what it records from our nodes);
 ``wait-subscribed TOPIC=N ...`` returns once each topic has N subscriptions; ``take TOPIC TYPE QOS OUT``
-writes the first message of a topic (subscribed with one of the package's QoS classes) to OUT as CDR.
+writes the first message of a topic (subscribed with one of the package's QoS classes) to OUT as CDR;
+``rig ...`` stands in for the capture rig's hardware (GelSight images, NatNet mocap over UDP).
 """
 
 from __future__ import annotations
@@ -112,16 +113,22 @@ def info_figures(text: str) -> InfoFigures:
     return InfoFigures(topics, int(messages[1]), duration[1])
 
 
-def small_capture(out: Path, kind: str = "heavy", seed: int = 3, gelsight_frames: int = 40) -> Path:
-    """A short synthetic capture recording (one object, few views and presses, tiny images)."""
-    from nodes.capture import record_stream
-    from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
+def capture_plan(kind: str = "heavy", seed: int = 3, gelsight_frames: int = 40) -> Any:
+    """The plan of a short synthetic capture (one object, two views, few presses, tiny camera images)."""
+    from tactile_field_ros.synth.capture import CaptureConfig, plan_capture
     from tactile_field_ros.synth.objects import make_object
 
-    obj = make_object(kind, seed)
     cfg = CaptureConfig(seed=seed, views=2, gelsight_frames=gelsight_frames, image_width=64, image_height=48)
-    plan = plan_capture(obj, cfg)
-    path = out / f"{obj.name}.mcap"
+    return plan_capture(make_object(kind, seed), cfg)
+
+
+def small_capture(out: Path, kind: str = "heavy", seed: int = 3, gelsight_frames: int = 40) -> Path:
+    """A short synthetic capture recording, as ``tactile-field synth`` writes one."""
+    from nodes.capture import record_stream
+    from tactile_field_ros.synth.capture import capture_events
+
+    plan = capture_plan(kind, seed, gelsight_frames)
+    path = out / f"{plan.obj.name}.mcap"
     record_stream(capture_events(plan), path, plan.metadata(), overwrite=True)
     return path
 
@@ -184,6 +191,60 @@ def _take(topic: str, typename: str, qos: str, out: Path) -> None:  # pragma: no
     print("took", flush=True)
 
 
+def _rig(port: int, kind: str, seed: int, gelsight_frames: int, trigger: Path) -> None:  # pragma: no cover
+    """The capture's hardware: GelSight images as the sensor's driver publishes them, NatNet over UDP.
+
+    Everything is prepared first; once two subscriptions (the gelsight node and the recorder) have
+    matched the image publisher it prints "ready", and when ``trigger`` exists it plays both streams
+    at their recorded pace.
+    """
+    import socket
+
+    import rclpy
+    from sensor_msgs.msg import Image
+
+    from msg_adapters import registry
+    from nodes.rclpy_host import qos_profile
+    from tactile_field_ros.synth.capture import capture_events
+    from tactile_field_ros.synth.natnet import mocap_packets
+
+    plan = capture_plan(kind, seed, gelsight_frames)
+    topic = plan.config.topics["gelsight_image"]
+    items: list[tuple[int, int, Any]] = [(t, 0, registry.to_msg(m, "sensor_msgs/msg/Image"))
+                                         for name, t, m in capture_events(plan) if name == topic]
+    images = len(items)
+    items += [(t, 1, packet) for t, packet in mocap_packets(plan.mocap)]
+    items.sort(key=lambda item: item[:2])
+    rclpy.init()
+    node = rclpy.create_node("synthetic_rig")
+    pub = node.create_publisher(Image, topic, qos_profile("sensor"))
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    while pub.get_subscription_count() < 2:
+        time.sleep(0.05)
+    print("ready", flush=True)
+    while not trigger.exists():
+        time.sleep(0.02)
+    t0, w0 = items[0][0], time.monotonic_ns()
+    for t, what, payload in items:
+        ahead = (t - t0) - (time.monotonic_ns() - w0)
+        if ahead > 0:
+            time.sleep(ahead / 1e9)
+        if what == 0:
+            pub.publish(payload)
+        else:
+            sock.sendto(payload, ("127.0.0.1", port))
+    print(f"sent {images} images and {len(items) - images} NatNet frames", flush=True)
+
+
+def start_rig(env: dict[str, str], port: int, kind: str, seed: int, gelsight_frames: int, trigger: Path,
+              log: Path) -> Any:
+    """The :func:`_rig` process (``wait_for_output("ready")``, then create ``trigger``, then ``wait``)."""
+    from ros2_support import RosProcess
+
+    args = [str(port), kind, str(seed), str(gelsight_frames), str(trigger)]
+    return RosProcess([sys.executable, __file__, "rig", *args], env, log_path=log)
+
+
 def wait_subscribed(env: dict[str, str], wanted: dict[str, int], timeout_s: float = START_TIMEOUT_S) -> None:
     """Wait until each (fully qualified) topic has its number of subscriptions in the running graph."""
     from ros2_support import RosProcess
@@ -212,7 +273,10 @@ if __name__ == "__main__":
         _publish_forever()
     elif sys.argv[1:2] == ["wait-subscribed"]:
         _wait_subscribed({t: int(n) for t, n in (a.rsplit("=", 1) for a in sys.argv[2:])})
+    elif sys.argv[1:2] == ["rig"] and len(sys.argv) == 7:
+        _rig(int(sys.argv[2]), sys.argv[3], int(sys.argv[4]), int(sys.argv[5]), Path(sys.argv[6]))
     elif sys.argv[1:2] == ["take"] and len(sys.argv) == 6:
         _take(sys.argv[2], sys.argv[3], sys.argv[4], Path(sys.argv[5]))
     else:
-        sys.exit(f"usage: {sys.argv[0]} publish | wait-subscribed TOPIC=N... | take TOPIC TYPE QOS OUT")
+        sys.exit(f"usage: {sys.argv[0]} publish | wait-subscribed TOPIC=N... | take TOPIC TYPE QOS OUT | "
+                 "rig PORT KIND SEED GELSIGHT_FRAMES TRIGGER")
