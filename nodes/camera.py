@@ -19,6 +19,7 @@ import numpy as np
 
 from nodes.component import Component, Out, param
 from nodes.rclpy_host import run_component
+from nodes.video_device import open_video_device
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.types import CameraIntrinsics, ImageFrame, PoseSample
 from tactile_field_ros.validation import ValidationError
@@ -78,9 +79,7 @@ class CameraNode(Component):
         """Open the device, list the folder, or build the synthetic scene."""
         p = self.params
         if p.source == "device":
-            import cv2
-
-            self._capture = cv2.VideoCapture(p.device_index)
+            self._capture = open_video_device(p.device_index)
             if not self._capture.isOpened():
                 raise ValidationError(f"parameter 'device_index': cannot open camera {p.device_index}")
         elif p.source == "folder":

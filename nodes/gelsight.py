@@ -18,6 +18,7 @@ import numpy as np
 
 from nodes.component import Component, In, Out, param
 from nodes.rclpy_host import run_component
+from nodes.video_device import open_video_device
 from tactile_field_ros.sensors import gelsight_mini as mini
 from tactile_field_ros.types import ImageFrame, PressureMap, TactileCloud
 from tactile_field_ros.validation import ValidationError
@@ -102,9 +103,7 @@ class GelSightNode(Component):
     def on_start(self) -> None:
         """Open the UVC device when reading it directly."""
         if self.params.source == "device":
-            import cv2
-
-            self._capture = cv2.VideoCapture(self.params.device_index)
+            self._capture = open_video_device(self.params.device_index)
             if not self._capture.isOpened():
                 raise ValidationError(f"parameter 'device_index': cannot open camera {self.params.device_index}")
 

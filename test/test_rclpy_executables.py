@@ -120,8 +120,8 @@ def assert_stopped_cleanly(name: str, result) -> None:
 def assert_refused(name: str, result, expected: str) -> None:
     assert result.returncode == EXIT_REFUSED, f"{name}: exit {result.returncode}:\n{result.output[-3000:]}"
     assert "Traceback" not in result.output, result.output
-    lines = [line for line in result.output.splitlines() if expected in line]
-    assert len(lines) == 1, f"{name}: expected one line naming {expected!r}:\n{result.output[-3000:]}"
+    lines = [line for line in result.output.splitlines() if line and not line.startswith("[ros2run]")]
+    assert len(lines) == 1 and expected in lines[0], f"{name}: expected one line naming {expected!r}, got {lines}"
 
 
 def run_executable(env: dict[str, str], tmp_path: Path, exe: str, extra_runs: dict[str, list[str]] | None = None,
