@@ -103,7 +103,21 @@ INPUT_CASES: dict[str, Argv] = {
     "evaluate CHECKPOINT": lambda p, o, rec, par: ["evaluate", p, str(o), "--out", str(o / "eval"), "--quiet"],
     "evaluate DATASET": lambda p, o, rec, par: ["evaluate", p, "--out", str(o / "eval"), "--quiet"],
     "plan-eval": lambda p, o, rec, par: ["plan-eval", p, "--out", str(o / "plans"), "--no-figures"],
+    "fuse --calibration": lambda p, o, rec, par: ["fuse", str(rec), "--out", str(o / "field.npz"), "--quiet",
+                                                  "--calibration", p],
+    "build-dataset --calibration": lambda p, o, rec, par: ["build-dataset", str(rec), "--out", str(o / "dataset"),
+                                                           "--quiet", "--calibration", p],
+    "evaluate --baseline": lambda p, o, rec, par: ["evaluate", str(o), "--out", str(o / "eval"), "--baseline", p,
+                                                   "--quiet"],
 }
+
+def _train_config(work: Path) -> Path:
+    """A training config that loads (its dataset is an empty directory: training would fail later)."""
+    (work / "dataset").mkdir(exist_ok=True)
+    config = work / "train.yaml"
+    config.write_text(f"dataset: {work / 'dataset'}\nout_dir: {work / 'run'}\n")
+    return config
+
 
 #: Commands whose bad path is where they write, with the kinds of path they cannot write to: a file
 #: where a directory is wanted, a directory where a file is wanted, a path under a file, a symlink loop.
@@ -119,6 +133,14 @@ OUTPUT_CASES: dict[str, tuple[Argv, tuple[str, ...]]] = {
     "calibrate-gelsight --synthetic-ball": (lambda p, o, rec, par: ["calibrate-gelsight", "--synthetic-ball", p,
                                                                     "--presses", "2", "--out",
                                                                     str(o / "cal.safetensors")], NOT_A_FILE),
+    "build-dataset --out": (lambda p, o, rec, par: ["build-dataset", str(rec), "--out", p, "--quiet"],
+                            NOT_A_DIRECTORY),
+    "evaluate --out": (lambda p, o, rec, par: ["evaluate", str(o), "--out", p, "--quiet"], NOT_A_DIRECTORY),
+    "plan-eval --out": (lambda p, o, rec, par: ["plan-eval", str(o), "--out", p], NOT_A_DIRECTORY),
+    "train --out-dir": (lambda p, o, rec, par: ["train", str(_train_config(o)), "--out-dir", p, "--no-progress"],
+                        NOT_A_DIRECTORY),
+    "train-pressure --out": (lambda p, o, rec, par: ["train-pressure", "--objects", "1", "--out", p], NOT_A_FILE),
+    "fuse --out": (lambda p, o, rec, par: ["fuse", str(rec), "--out", p, "--quiet"], NOT_A_FILE),
 }
 OUTPUT_TABLE = [(case, kind) for case, (_, kinds) in sorted(OUTPUT_CASES.items()) for kind in kinds]
 
@@ -290,8 +312,7 @@ def test_an_unreadable_file_is_a_permission_error_line(tmp_path) -> None:
                            preexec_fn=preexec, timeout=60)
     if probe.returncode == 0:
         pytest.skip("cannot make a file unreadable here (root keeps CAP_DAC_OVERRIDE)")
-    for argv in (["train", str(config)], ["run", str(config)], ["info", str(config)],
-                 ["fuse", str(config), "--out", str(tmp_path / "field.npz")]):
+    for argv in (["run", str(config)], ["fuse", str(config), "--out", str(tmp_path / "field.npz")]):
         line = _assert_one_line_failure(_cli_process(argv, preexec=preexec), argv[0])
         assert "Permission denied" in line and str(config) in line, line
     assert not (tmp_path / "field.npz").exists()

@@ -44,6 +44,11 @@ _TORCH_DEVICE_MESSAGE = re.compile(
 )
 
 
+#: Python before 3.13 reports a symlink loop met by ``Path.resolve(strict=True)`` as this RuntimeError
+#: (3.13 raises OSError ELOOP): a bad path, not a bug.
+_SYMLINK_LOOP_MESSAGE = re.compile(r"^Symlink loop from ")
+
+
 def _library_errors() -> tuple[type[BaseException], ...]:
     """Error classes of heavy libraries, looked up only if something already imported them."""
     found: list[type[BaseException]] = []
@@ -60,6 +65,8 @@ def _library_errors() -> tuple[type[BaseException], ...]:
 def is_expected(exc: BaseException) -> bool:
     """True for a failure of the input, the files or the machine; False for a bug."""
     if isinstance(exc, _EXPECTED + _library_errors()):
+        return True
+    if type(exc) is RuntimeError and _SYMLINK_LOOP_MESSAGE.match(str(exc)):
         return True
     return ("torch" in sys.modules and isinstance(exc, RuntimeError | AssertionError)
             and bool(_TORCH_DEVICE_MESSAGE.match(str(exc))))

@@ -35,8 +35,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Build the dataset and print its manifest summary."""
+    from nodes.cli._outputs import check_output_dir
     from nodes.dataset_builder import BuildParams, build_dataset
+    from tactile_field_ros.sensors.calibration import GelSightCalibration
 
+    check_output_dir(args.out)
+    if args.calibration is not None:  # read once up front: a bad file is one error, not one per recording
+        GelSightCalibration.load(args.calibration)
     params = BuildParams(calibration=args.calibration, views=args.views, image_size=args.image_size,
                          grid_size=args.grid, test_objects=args.test_objects, seed=args.seed, workers=args.workers,
                          background=args.background)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
+from nodes.cli._outputs import check_output_dir
 from nodes.demo import DemoSettings, run_demo
 
 
@@ -27,6 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the demo."""
+    check_output_dir(args.out)
     settings = dataclasses.replace(DemoSettings(), seed=args.seed, gelsight_frames=args.gelsight_frames, grid=args.grid)
     run_demo(args.out, settings)
     return 0

@@ -42,6 +42,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate and print Table I."""
+    from nodes.cli._outputs import check_output_dir
     from nodes.evaluate import EvalParams, evaluate
     from tactile_field_ros.evaluation.report import EVAL_TAUS
 
@@ -49,6 +50,7 @@ def run(args: argparse.Namespace) -> int:
                         taus=tuple(args.taus) if args.taus else EVAL_TAUS, occupancy_sigma=args.occupancy_sigma,
                         exact=args.exact, workers=args.workers, objects=args.objects,
                         scene_segmentation=args.scene_segmentation)
+    check_output_dir(args.out)
     report = evaluate(args.checkpoint, args.dataset, args.out, params, progress=not args.quiet)
     print(report["table1"])
     scene = report["scene_inputs"]

@@ -31,8 +31,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the trials, print the table; exit 0 when every requested file was read."""
+    from nodes.cli._outputs import check_output_dir
     from tactile_field_ros.planning.plan_eval import format_table2, run_plan_eval
 
+    check_output_dir(args.out)
     result = run_plan_eval(
         args.fields_dir, args.out, taus=args.tau, methods=args.methods, n_trials=args.trials, seed=args.seed,
         time_limit=args.time_limit, figures=not args.no_figures,

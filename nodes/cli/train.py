@@ -31,6 +31,7 @@ def run(args: argparse.Namespace) -> int:
     """Load the config, apply overrides, train; print the checkpoint path. Exit 0 on success."""
     from dataclasses import replace
 
+    from nodes.cli._outputs import check_output_dir
     from tactile_field_ros.model.training import load_train_config, train
 
     cfg = load_train_config(args.config)
@@ -40,6 +41,8 @@ def run(args: argparse.Namespace) -> int:
         overrides["resume"] = True
     if args.no_progress:
         overrides["progress"] = False
-    path = train(replace(cfg, **overrides) if overrides else cfg)
+    cfg = replace(cfg, **overrides) if overrides else cfg
+    check_output_dir(cfg.out_dir)
+    path = train(cfg)
     print(path)
     return 0

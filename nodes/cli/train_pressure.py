@@ -10,6 +10,7 @@ and ``gelsight/pressure_truth`` (``--recordings``). Writes ``OUT.safetensors`` a
 from __future__ import annotations
 
 import argparse
+import os
 import shlex
 import sys
 from pathlib import Path
@@ -42,11 +43,16 @@ def run(args: argparse.Namespace) -> int:
     import torch
     from tqdm import tqdm
 
-    from tactile_field_ros.sensors.learned import TrainSettings, save_model, train_unet
+    from nodes.cli._outputs import atomic_output, check_output_file
+    from tactile_field_ros.sensors.learned import TrainSettings, config_path, save_model, train_unet
     from tactile_field_ros.sensors.sim_data import PressurePairs, simulated_pairs
 
     if args.objects < 0 or (args.objects == 0 and not args.recordings):
         raise ValueError("--objects: need a positive number of simulated objects, or --recordings")
+    check_output_file(args.out)
+    check_output_file(config_path(args.out))
+    if args.out.suffix != ".safetensors":  # save_model's rule, checked before the training rather than after
+        raise ValueError(f"--out {args.out}: use the .safetensors suffix")
     if args.threads:
         torch.set_num_threads(args.threads)
     parts = []
@@ -74,7 +80,10 @@ def run(args: argparse.Namespace) -> int:
         model, cfg, losses = train_unet(pairs.images, pairs.truth, settings, progress=tick)
     cfg.training["command"] = "tactile-field " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     cfg.training["objects"] = sorted(set(pairs.source))
-    path = save_model(model, cfg, args.out)
+    with atomic_output(args.out) as partial, atomic_output(config_path(args.out)) as partial_config:
+        save_model(model, cfg, partial)
+        os.replace(config_path(partial), partial_config)
+    path = args.out
     print(f"trained {len(losses)} steps on {len(pairs)} frames; loss {losses[0]:.4f} -> "
           f"{np.mean(losses[-20:]):.4f}; wrote {path}")
     return 0
