@@ -68,7 +68,7 @@ def mcap_read(path: Path) -> tuple[float, int]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=300, help="frames per run (300 = 10 s at 30 Hz)")
-    parser.add_argument("--repeat", type=int, default=3, help="runs per measurement; the best is reported")
+    parser.add_argument("--repeat", type=int, default=3, help="rounds; each figure is the best of its rounds")
     parser.add_argument("--dir", default=None, help="where to write (default: a temp dir)")
     args = parser.parse_args()
 
@@ -76,29 +76,32 @@ def main() -> None:
     data = [unique[i % len(unique)] for i in range(args.frames)]
     total = sum(len(d) for d in data)
     mb = total / 1e6
+    cases = [(comp, crc) for comp in COMPRESSIONS for crc in (False, True)]
     with tempfile.TemporaryDirectory(dir=args.dir) as tmp:
         tmpdir = Path(tmp)
-        plain = min(plain_write(tmpdir / "plain.bin", data) for _ in range(args.repeat))
-        print(f"{args.frames} frames of 640x480 rgb8 ({len(data[0])} B CDR each), {mb:.1f} MB per run")
+        # Rounds interleave every case with the reference, so a change in machine load hits all alike;
+        # each figure is the best of its rounds.
+        plain, write, read = float("inf"), dict.fromkeys(cases, float("inf")), dict.fromkeys(cases, float("inf"))
+        for _ in range(args.repeat):
+            plain = min(plain, plain_write(tmpdir / "plain.bin", data))
+            for comp, crc in cases:
+                path = tmpdir / f"bench_{comp}_{crc}.mcap"
+                write[comp, crc] = min(write[comp, crc], mcap_write(path, data, comp, crc))
+                seconds, got = mcap_read(path)
+                assert got == total, "read back a different number of bytes"
+                read[comp, crc] = min(read[comp, crc], seconds)
+        print(f"{args.frames} frames of 640x480 rgb8 ({len(data[0])} B CDR each), {mb:.1f} MB per run, "
+              f"best of {args.repeat} interleaved rounds")
         print(f"plain file write (reference): {mb / plain:8.1f} MB/s")
         cols = ("compression", "CRCs", "write MB/s", "x plain", "x no-CRC", "read MB/s", "size ratio")
         print(f"{cols[0]:>11} | {cols[1]:>4} | {cols[2]:>10} | {cols[3]:>7} | {cols[4]:>8} | {cols[5]:>9} | "
               f"{cols[6]:>10} | goal")
-        for comp in COMPRESSIONS:
-            times = {}
-            for crc in (False, True):
-                path = tmpdir / f"bench_{comp}_{crc}.mcap"
-                times[crc] = w = min(mcap_write(path, data, comp, crc) for _ in range(args.repeat))
-                reads = [mcap_read(path) for _ in range(args.repeat)]
-                r = min(t for t, _ in reads)
-                assert reads[0][1] == total, "read back a different number of bytes"
-                ratio = os.path.getsize(path) / total
-                goal = ("met" if mb / w >= 200 and plain / w >= 0.5 else "NOT met") if crc else "(reference)"
-                print(f"{comp:>11} | {'on' if crc else 'off':>4} | {mb / w:10.1f} | {plain / w:7.2f} | "
-                      f"{times[False] / w:8.2f} | {mb / r:9.1f} | {ratio:10.3f} | {goal}")
-        plain = min(plain_write(tmpdir / "plain.bin", data) for _ in range(args.repeat))
-        print(f"plain file write again:       {mb / plain:8.1f} MB/s (drift check)")
-
+        for comp, crc in cases:
+            w, r = write[comp, crc], read[comp, crc]
+            ratio = os.path.getsize(tmpdir / f"bench_{comp}_{crc}.mcap") / total
+            goal = ("met" if mb / w >= 200 and plain / w >= 0.5 else "NOT met") if crc else "(no CRCs)"
+            print(f"{comp:>11} | {'on' if crc else 'off':>4} | {mb / w:10.1f} | {plain / w:7.2f} | "
+                  f"{write[comp, False] / w:8.2f} | {mb / r:9.1f} | {ratio:10.3f} | {goal}")
 
 if __name__ == "__main__":
     main()

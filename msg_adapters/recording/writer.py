@@ -42,7 +42,7 @@ from mcap.records import (
 
 from .. import typestore as ts
 from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, TopicRecord, bag_metadata_yaml
-from .crc import ParallelCrc, crc32_combine, crc32_of
+from .crc import ParallelCrc, crc32_combine
 from .lexer import MAGIC
 from .qos import dump_qos_profiles, resolve_qos
 
@@ -55,6 +55,7 @@ LIBRARY = "tactile_field_ros msg_adapters.recording (mcap python records)"
 _INLINE_CRC_BYTES = 1 << 20  # bigger writes are hashed on the CRC threads
 _MSG_HEAD = struct.Struct("<BQHIQQ")
 _CHUNK_HEAD = struct.Struct("<BQQQQI")
+_CHUNK_CRC_AT = _CHUNK_HEAD.size - 4  # offset of the CRC field in a chunk record
 
 
 @dataclass
@@ -265,21 +266,24 @@ class McapRecorder:
         if self._closed:
             raise ValueError(f"recorder: {self.path} is already closed")
 
-    def _write(self, data: bytes | memoryview, crc: int | None = None) -> None:
-        """Write ``data``; ``crc``: its CRC-32 when already known (combined in, not recomputed)."""
-        self._add_to_data_crc(data, crc)
+    def _write(self, data: bytes | memoryview, crc: int | None = None, *, hashed: bool = True) -> None:
+        """Write ``data``; ``crc``: its CRC-32 when already known (combined in, not recomputed).
+
+        ``hashed=False``: the caller adds these bytes to the data-section CRC itself.
+        """
+        if hashed:
+            self._add_to_data_crc(data, crc)
         view = memoryview(data)
         while view:
             n = self._file.write(view)
             view = view[n:]
         self._offset += len(data)
 
-    def _writev(self, pieces: list, crc: int | None = None) -> None:
-        """Gather-write (one syscall per 512 pieces) so big payloads are never copied."""
-        if self._data_crc is not None:
-            if crc is None:
-                crc = crc32_of(pieces)
-            self._data_crc = crc32_combine(self._data_crc, crc, sum(len(p) for p in pieces))
+    def _writev(self, pieces: list) -> None:
+        """Gather-write (one syscall per 512 pieces) so big payloads are never copied.
+
+        The caller adds the pieces to the data-section CRC.
+        """
         fd = self._file.fileno()
         for i in range(0, len(pieces), 512):
             group = pieces[i:i + 512]
@@ -297,7 +301,12 @@ class McapRecorder:
             return
         if crc is None:  # a compressed chunk: hashed on the CRC threads
             crc = self._crc_workers.submit([data])()
-        self._data_crc = crc32_combine(self._data_crc, crc, len(data))
+        self._combine_into_data_crc(crc, len(data))
+
+    def _combine_into_data_crc(self, crc: int, length: int) -> None:
+        """Append ``length`` bytes whose CRC-32 is ``crc`` to the data-section CRC."""
+        if self._data_crc is not None:
+            self._data_crc = crc32_combine(self._data_crc, crc, length)
 
     def _chunk_mode(self) -> str:
         if self._compression != "auto":
@@ -329,31 +338,11 @@ class McapRecorder:
             return
         raw_len = self._chunk_len
         mode = self._chunk_mode()
-        if mode == "none":
-            data = None  # written straight from the message pieces (no copy)
-            crc = self._crc_workers.submit(self._pieces)() if self._crc else 0
-        else:
-            raw = b"".join(self._pieces)
-            pending_crc = self._crc_workers.submit([raw], inline_share=False) if self._crc else None
-            data = self._compress(raw)  # while the CRC threads hash ``raw``
-            if self._compression == "auto" and mode == "lz4":
-                self._auto_use_lz4 = len(data) <= _AUTO_MIN_GAIN * raw_len
-                if not self._auto_use_lz4:
-                    data, mode = raw, "none"
-                    self._auto_countdown = _AUTO_PROBE_EVERY
-            crc = pending_crc() if pending_crc is not None else 0
-        comp = b"" if mode == "none" else mode.encode()
-        data_len = raw_len if data is None else len(data)
-        body_len = 8 + 8 + 8 + 4 + 4 + len(comp) + 8 + data_len
-        head = _CHUNK_HEAD.pack(Opcode.CHUNK, body_len, self._chunk_start, self._chunk_end, raw_len, crc)
         chunk_offset = self._offset
-        head += struct.pack("<I", len(comp)) + comp + struct.pack("<Q", data_len)
-        known = crc if self._crc and mode == "none" else None  # the stored bytes are the records
-        self._write(head)
-        if data is None:
-            self._writev(self._pieces, known)
+        if mode == "none":
+            comp, data_len = self._write_plain_chunk()
         else:
-            self._write(data, known)
+            comp, data_len = self._write_compressed_chunk(mode)
         chunk_length = self._offset - chunk_offset
         builder = RecordBuilder()
         offsets = {}
@@ -378,6 +367,51 @@ class McapRecorder:
         for cid, records in self._index.items():
             st.channel_message_counts[cid] = st.channel_message_counts.get(cid, 0) + len(records)
         self._reset_chunk()
+
+    def _chunk_head(self, comp: bytes, data_len: int, crc: int) -> bytes:
+        body_len = 8 + 8 + 8 + 4 + 4 + len(comp) + 8 + data_len
+        head = _CHUNK_HEAD.pack(Opcode.CHUNK, body_len, self._chunk_start, self._chunk_end, self._chunk_len, crc)
+        return head + struct.pack("<I", len(comp)) + comp + struct.pack("<Q", data_len)
+
+    def _write_plain_chunk(self) -> tuple[bytes, int]:
+        """Store the message pieces as they are, hashing them on the CRC threads *while* they are written.
+
+        The header goes out with CRC 0 ("not computed") and its CRC field is patched when the
+        threads finish; a crash in between leaves a valid chunk that is read unchecked.
+        """
+        pieces, raw_len = self._pieces, self._chunk_len
+        pending = self._crc_workers.submit(pieces, inline_share=False) if self._crc else None
+        head_at = self._offset
+        self._write(self._chunk_head(b"", raw_len, 0), hashed=False)
+        self._writev(pieces)
+        if pending is None:
+            return b"", raw_len
+        crc = pending()
+        head = self._chunk_head(b"", raw_len, crc)
+        os.pwrite(self._file.fileno(), head[_CHUNK_CRC_AT:_CHUNK_CRC_AT + 4], head_at + _CHUNK_CRC_AT)
+        self._add_to_data_crc(head, None)
+        self._combine_into_data_crc(crc, raw_len)
+        return b"", raw_len
+
+    def _write_compressed_chunk(self, mode: str) -> tuple[bytes, int]:
+        """Compress the chunk (hashing the raw records on the CRC threads meanwhile) and write it.
+
+        In ``auto`` mode an lz4 probe that does not pay stores the raw records instead.
+        """
+        raw_len = self._chunk_len
+        raw = b"".join(self._pieces)
+        pending = self._crc_workers.submit([raw], inline_share=False) if self._crc else None
+        data = self._compress(raw)
+        if self._compression == "auto" and mode == "lz4":
+            self._auto_use_lz4 = len(data) <= _AUTO_MIN_GAIN * raw_len
+            if not self._auto_use_lz4:
+                data, mode = raw, "none"
+                self._auto_countdown = _AUTO_PROBE_EVERY
+        crc = pending() if pending is not None else 0
+        comp = b"" if mode == "none" else mode.encode()
+        self._write(self._chunk_head(comp, len(data), crc))
+        self._write(data, crc if self._crc and mode == "none" else None)  # stored raw: its CRC is known
+        return comp, len(data)
 
     def _write_summary(self) -> None:
         st = self._stats
