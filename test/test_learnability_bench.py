@@ -1,0 +1,60 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""bench/learnability.py's recipe stays a valid training config, and its regions partition the grid."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tactile_field_ros.evaluation.report import EVAL_TAUS
+from tactile_field_ros.model.config import get_config
+from tactile_field_ros.model.losses import DEFAULT_TAUS
+from tactile_field_ros.model.training import load_train_config
+
+BENCH = Path(__file__).resolve().parents[1] / "bench" / "learnability.py"
+
+
+@pytest.fixture(scope="module")
+def bench():
+    spec = importlib.util.spec_from_file_location("learnability_bench", BENCH)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_variant_is_a_valid_config_with_its_one_change(bench, tmp_path):
+    base = bench.base_config(tmp_path / "ds", tmp_path / "out", steps=300, every=100)
+    table = bench.variants(base)
+    configs = {name: load_train_config({**base, **over}) for name, over in table.items()}
+    ref = configs["base"]
+    assert ref.views == [0] and ref.init is None and ref.freeze == [] and ref.epochs == 300
+    assert ref.keep_checkpoints and ref.resume is True and ref.num_threads == 1 and ref.lr_schedule == "steps"
+    assert get_config(ref.model).triplane_high_res == 32 and ref.loss_weights().taus == DEFAULT_TAUS
+    assert get_config(configs["planes64"].model).triplane_high_res == 64
+    assert get_config(configs["planes64"].model).triplane_low_res == get_config(ref.model).triplane_low_res
+    assert configs["iou_taus_to_0.9"].loss_weights().taus == EVAL_TAUS
+    assert configs["voxels_x4"].voxel_samples == 4 * ref.voxel_samples
+    combined = configs["combined"]
+    assert (get_config(combined.model).triplane_high_res, combined.loss_weights().taus, combined.voxel_samples) == (
+        64, EVAL_TAUS, 4 * ref.voxel_samples)
+    # one change each: everything else equals base
+    for name in ("planes64", "iou_taus_to_0.9", "voxels_x4"):
+        other = vars(configs[name])
+        assert [k for k in vars(ref) if vars(ref)[k] != other[k]] == [
+            {"planes64": "model", "iou_taus_to_0.9": "loss", "voxels_x4": "voxel_samples"}[name]]
+
+
+def test_regions_partition_the_grid(bench):
+    gt = np.zeros((20, 20, 20), np.float32)
+    gt[4:16, 4:16, 4:16] = 0.01  # untouched object
+    gt[4:6, 8:12, 8:12] = 0.6  # a press patch on one face
+    masks = bench.region_masks(gt)
+    total = sum(m.astype(int) for m in masks.values())
+    assert np.all(total == 1)
+    assert masks["touched"].sum() == 2 * 4 * 4 and masks["outside"].sum() == 20 ** 3 - 12 ** 3
+    assert masks["inside"].sum() == 8 ** 3  # two voxels in from every face
+    assert not (masks["surface"] & (gt > 0.02)).any()
