@@ -83,6 +83,15 @@ def test_depth_alone_meets_the_target_on_average(frames) -> None:
     assert _report("depth", by_kind).mean() >= IOU_TARGET
 
 
+def test_depth_seeded_grabcut_holds_on_blurred_images(frames) -> None:
+    """A lens and demosaicing blur edges that the sphere-traced renders draw crisp; depth keeps the mask."""
+    import cv2
+
+    by_kind = _ious(frames, lambda box, f: depth_grabcut_mask(cv2.GaussianBlur(f.rgb, (0, 0), 1.0), f.depth_mm, box,
+                                                              f.camera_in_object, f.k))
+    assert _report("depth+grabcut, blur 1 px", by_kind).mean() >= IOU_TARGET
+
+
 def test_the_box_prior_holds_the_object_but_is_not_the_answer(frames) -> None:
     """The prior must contain the object (else GrabCut cannot find it), and alone scores far below the target."""
     ious = []
