@@ -46,8 +46,8 @@ class MocapRelayParams:
     frame_id: str = param("world", "the mocap world frame")
     stamp_source: str = param("receive", "receive: host clock at arrival; natnet: the frame's own timestamp",
                               choices=("receive", "natnet"), live=True)
-    clock_offset_ns: int = param(0, "added to NatNet timestamps (stamp_source: natnet)", low=-10**19, high=10**19,
-                                 live=True)
+    clock_offset_ns: int = param(0, "added to NatNet timestamps (stamp_source: natnet)", low=-(2**63), high=2**63 - 1,
+                                 live=True)  # int64: what a ROS integer parameter holds
     poll_period_s: float = param(0.002, "how often the socket is drained", low=1e-4, high=1.0)
 
 

@@ -49,6 +49,8 @@ EDGE_CASES = [
     ("mocap_relay", {"bodies": ["1:camera", "7:gelsight"], "data_port": 1600}, "accept"),
     ("mocap_relay", {"data_port": 70000}, "refuse"),
     ("mocap_relay", {"bodies": ["camera"]}, "refuse"),
+    ("mocap_relay", {"clock_offset_ns": 9 * 10**18}, "accept"),
+    ("mocap_relay", {"clock_offset_ns": 10**19}, "refuse"),            # past int64: rcl reads a double
     ("camera", {"fx": 600, "rate_hz": 5}, "accept"),
     ("camera", {"width": 4.0}, "refuse"),
     ("camera", {"source": "device"}, "accept"),                        # the device is opened at start, not here
@@ -108,10 +110,16 @@ def rclpy_outcome(context, path: Path, node: str) -> str:
     return "accept"
 
 
+#: Refusals whose words differ because rcl's parser already changed the value (10**19 is read as a double).
+DIFFERENT_WORDS = {("mocap_relay", "clock_offset_ns")}
+
+
 def _same_outcome(context, path: Path, node: str) -> tuple[str, str]:
     local, ros = local_outcome(path, node), rclpy_outcome(context, path, node)
     assert local.split(":")[0] == ros.split(":")[0], f"{path.name} / {node}: local host {local!r}, rclpy {ros!r}"
-    if local.startswith("refuse"):  # in the same words too (the local host adds the file and node)
+    names = yaml.safe_load(path.read_text()).get(node, {}).get("ros__parameters", {})
+    if local.startswith("refuse") and not any((node, n) in DIFFERENT_WORDS for n in names):
+        # in the same words too (the local host adds the file and node)
         assert local.endswith(ros.split(": ", 1)[1]), (local, ros)
     return local, ros
 
@@ -140,6 +148,14 @@ def test_a_wildcard_block_applies_in_both_hosts(ros_context, tmp_path: Path) -> 
     path.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"tau": 7}},
                                     "planner": {"ros__parameters": {"seed": 3}}}))
     assert _same_outcome(ros_context, path, "planner")[0].startswith("refuse")
+
+
+@pytest.mark.xfail(strict=True, reason="rclpy declares use_sim_time on every node itself; the local host's "
+                                       "params_from_mapping refuses it as an unknown parameter")
+def test_rclpy_own_parameters(ros_context, tmp_path: Path) -> None:
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump({"planner": {"ros__parameters": {"use_sim_time": False}}}))
+    _same_outcome(ros_context, path, "planner")
 
 
 @pytest.mark.xfail(strict=True, reason="rcl's YAML parser refuses a list mixing ints and floats ('Sequence "
