@@ -94,11 +94,13 @@ def record_reference_bag(out: Path, env: dict[str, str], record_s: float = 2.0) 
 
 @dataclass
 class InfoFigures:
-    """What both ``info`` tools print that must agree: topics with type and count, messages, duration."""
+    """What both ``info`` tools print that must agree: topics with type and count, messages, time span."""
 
     topics: dict[str, tuple[str, int]]
     message_count: int
     duration: str
+    start: str
+    end: str
 
 
 _TOPIC_LINE = re.compile(r"Topic: (\S+) \| Type: (\S+) \| Count: (\d+) \|")
@@ -109,8 +111,11 @@ def info_figures(text: str) -> InfoFigures:
     topics = {m[1]: (m[2], int(m[3])) for m in _TOPIC_LINE.finditer(text)}
     messages = re.search(r"^Messages:\s+(\d+)", text, re.M)
     duration = re.search(r"^Duration:\s+(\S+)", text, re.M)
-    assert messages and duration, text
-    return InfoFigures(topics, int(messages[1]), duration[1])
+    # the calendar text differs between the tools; the epoch seconds in brackets are the figure
+    start = re.search(r"^Start:.*\((\d+\.\d+)\)", text, re.M)
+    end = re.search(r"^End:.*\((\d+\.\d+)\)", text, re.M)
+    assert messages and duration and start and end, text
+    return InfoFigures(topics, int(messages[1]), duration[1], start[1], end[1])
 
 
 def capture_plan(kind: str = "heavy", seed: int = 3, gelsight_frames: int = 40) -> Any:
