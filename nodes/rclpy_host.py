@@ -27,6 +27,7 @@ import dataclasses
 import signal
 import sys
 import threading
+import traceback
 from collections import Counter
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -241,8 +242,6 @@ class HandlerGuard:
                 self.dropped[(where, reason(exc))] += 1
                 self._log.warning(f"dropped message on {where}: {reason(exc)}: {exc}")
             else:
-                import traceback
-
                 self.errors[(where, reason(exc))] += 1
                 self._log.error(f"bug in the handler of {where}: {reason(exc)}: {exc}\n"
                                 + "".join(traceback.format_exception(exc)).rstrip())
@@ -311,12 +310,10 @@ def make_node(component_cls: type[Component], node_name: str | None = None, **no
             return sum(self.guard.errors.values())
 
         def shutdown(self) -> None:
-            """Let the component flush (it may still publish), then report what was dropped."""
-            try:
-                self.component.on_shutdown()
-            finally:
-                level = self.get_logger().error if self.handler_errors else self.get_logger().info
-                level(f"{component_cls.name} stopped: {self.guard.summary()}")
+            """Let the component flush (it may still publish, under the same guard), then report."""
+            self.guard.call("<shutdown>", self.component.on_shutdown)
+            level = self.get_logger().error if self.handler_errors else self.get_logger().info
+            level(f"{component_cls.name} stopped: {self.guard.summary()}")
 
     return ComponentNode()
 

@@ -137,7 +137,7 @@ def make_recorder_node(**node_kwargs: Any) -> Any:
 
         def shutdown(self) -> None:
             """Finish the file (last chunk, summary, footer) so every tool reads it."""
-            self.recorder.close()
+            self.guard.call("<shutdown>", self.recorder.close)
             self.get_logger().info(f"recorder stopped: {self.count} message(s) on {len(self.subscribed)} topic(s) "
                                    f"in {self.parameters.params.path}; {self.guard.summary()}")
 
