@@ -61,6 +61,9 @@ def run_graph(
                                     or not 0 < duration_ns <= MAX_DURATION_NS):
         raise ValidationError(f"duration_ns: expected an integer in (0, {MAX_DURATION_NS}] or None, "
                               f"got {duration_ns!r}")
+    recordings = list(recordings)
+    if record is not None:
+        _refuse_recording_over_an_input(record, recordings)
     recs = [open_recording(p) for p in recordings]
     comps = components if components is not None else build_components(params_file, overrides, only)
     host = LocalHost(comps, remap=remap)  # ROS 2 rules ('a:=b', '__ns:=/robot'), as rcl applies them
@@ -78,6 +81,20 @@ def run_graph(
         bar.close()
         host.close()
     return GraphRun(comps, host.stats if stats is None else stats, Path(record) if record else None)
+
+
+def _refuse_recording_over_an_input(record: str | os.PathLike[str],
+                                    recordings: list[str | os.PathLike[str]]) -> None:
+    """Refuse ``record`` if it is one of the files being replayed (also through a link or another spelling).
+
+    With ``--force`` the recorder would truncate the file the replay is reading: the input is lost.
+    Files are compared (device and inode), not path strings.
+    """
+    if not os.path.exists(record):
+        return
+    for source in recordings:
+        if os.path.isfile(source) and os.path.samefile(record, source):
+            raise ValidationError(f"record {record}: is {source}, a recording being replayed; record to another file")
 
 
 def format_stats(stats: HostStats) -> str:

@@ -331,3 +331,21 @@ def test_a_full_disk_is_one_line_and_leaves_no_partial_recording(tmp_path) -> No
     line = _assert_one_line_failure(proc, "synth")
     assert "File too large" in line and str(out) in line
     assert not list(out.glob("*.mcap*")), sorted(p.name for p in out.iterdir())
+
+
+@pytest.mark.parametrize("link", ["same", "hard", "symbolic"])
+def test_recording_over_the_replayed_file_is_refused(tmp_path, capsys, recording, planner_params, link: str) -> None:
+    source = tmp_path / "capture.mcap"
+    source.write_bytes(recording.read_bytes())
+    target = {"same": source, "hard": tmp_path / "hard.mcap", "symbolic": tmp_path / "sym.mcap"}[link]
+    if link == "hard":
+        os.link(source, target)
+    elif link == "symbolic":
+        target.symlink_to(source.name)
+    before = source.read_bytes()
+    for argv in (["replay", str(source), "--params", str(planner_params)],
+                 ["run", str(planner_params), "--recording", str(source), "--duration", "inf"]):
+        assert cli.main([*argv, "--record", str(target), "--force", "--quiet"]) == EXIT_FAILURE
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "a recording being replayed" in err[0], err
+        assert source.read_bytes() == before
