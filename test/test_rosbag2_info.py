@@ -39,3 +39,9 @@ def test_ros2_bag_info_agrees_with_tactile_field_info(ros2, recordings, kind) ->
     ours = info_figures(text.getvalue())
     assert info_figures(theirs.output) == ours
     assert len(ours.topics) >= (7 if kind == "capture" else 9) and ours.message_count > 0
+
+
+def test_ros2_bag_play_takes_the_demo_recording(ros2, recordings) -> None:
+    """The whole message tour (every type the package speaks) plays; captures play in test_cross_host."""
+    done = run_bounded(["ros2", "bag", "play", str(recordings["demo"])], ros2, 60)
+    assert done.returncode == 0 and "error" not in done.output.lower(), done.output
