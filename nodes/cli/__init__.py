@@ -33,6 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="tactile-field",
         description="Neural tactile fields: capture, fusion, prediction, evaluation and planning, with or without ROS.",
+        epilog=f"exit status: 0 done; {EXIT_FAILURE} refused or failed (bad input, unreadable or unwritable file, "
+               f"no memory or device: one line on stderr); {EXIT_INTERNAL_ERROR} a bug "
+               f"(traceback, then a line saying so); {EXIT_INTERRUPTED} interrupted.",
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
