@@ -161,7 +161,8 @@ def test_a_huge_length_in_a_tiny_file_is_truncation_not_an_allocation(tmp_path, 
 
 
 @pytest.mark.parametrize("length", [2**40, 2**63])
-def test_a_huge_length_mid_file_keeps_the_chunks_before_it(tmp_path, capsys, length):
+@pytest.mark.parametrize("footer", [True, False])
+def test_a_huge_length_mid_file_keeps_the_chunks_before_it(tmp_path, capsys, length, footer):
     path = _write(tmp_path / "mid.mcap", n=160)
     per_chunk = _chunk_messages(path)
     offsets = [offset for offset, _ in _chunks(path)]
@@ -170,16 +171,21 @@ def test_a_huge_length_mid_file_keeps_the_chunks_before_it(tmp_path, capsys, len
     data[offsets[3] + 1:offsets[3] + 9] = struct.pack("<Q", length)  # a chunk's record length
     data[offsets[5] + 1:offsets[5] + 9] = struct.pack("<Q", length)
     data[offsets[5] + 9 + 8 + 8 + 8 + 4 + 4 + 8 - 1] ^= 0x40  # and that chunk's own records length: lost there
+    if not footer:
+        del data[-100:]  # no summary to find the chunks behind the damage by
     path.write_bytes(data)
-    # chunk 3 is read as its own fields give it (its CRC confirms); chunk 5 is where the walk ends: its
-    # complete messages are kept as for a cut-off file, the chunks behind it are lost
-    before = [i for ids in per_chunk[:6] for i in ids]
+    # chunk 3 is read as its own fields give it (its CRC confirms); chunk 5 is where the walk ends. With the
+    # footer, the summary's chunk indexes give chunk 5 and those behind it whole; without, chunk 5's complete
+    # messages are kept as for a cut-off file and the chunks behind it are lost.
+    kept = [i for ids in (per_chunk if footer else per_chunk[:6]) for i in ids]
     rec = McapRecording(path)
-    assert _indices(rec) == before
+    assert _indices(rec) == kept
     assert any(f"chunk record at offset {offsets[3]}: length field says {length}" in p for p in rec.problems())
+    assert any(f"chunks behind offset {offsets[5]} read at the offsets the summary gives" in p
+               for p in rec.problems()) == footer
     code, out, _ = _cli(["recover", str(path), str(tmp_path / "clean.mcap")], capsys)
-    assert code == 0 and f"wrote {tmp_path / 'clean.mcap'}: {len(before)} messages" in out
-    assert _indices(McapRecording(tmp_path / "clean.mcap")) == before
+    assert code == 0 and f"wrote {tmp_path / 'clean.mcap'}: {len(kept)} messages" in out
+    assert _indices(McapRecording(tmp_path / "clean.mcap")) == kept
 
 
 def test_an_inner_chunk_length_of_2_63_is_a_damaged_chunk(tmp_path):

@@ -29,8 +29,9 @@ from mcap.records import Channel, Chunk, Header, Message, Metadata, Schema
 from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, parse_bag_metadata
 from .chunks import chunk_data, salvage_cut_chunk
 from .errors import RecordingError, UnsupportedEncodingError, UnsupportedSchemaError
-from .lexer import RECORD_HEAD, LexResult, index_chunk, lex_file, message_at, parse_body, read_record_at
+from .lexer import RECORD_HEAD, LexResult, file_size, index_chunk, lex_file, message_at, parse_body, read_record_at
 from .schemas import decoder_for
+from .summary_chunks import chunks_after
 from .topic_names import root_qualified, root_qualified_set
 
 _log = logging.getLogger(__name__)
@@ -87,6 +88,7 @@ class FileIndex:
     damaged_chunks: list[str] = field(default_factory=list)
     cut_chunk: int | None = None  # number of the chunk salvaged from a cut-off tail, if any
     cut_chunk_note: str = ""
+    summary_notes: list[str] = field(default_factory=list)
 
     @property
     def complete(self) -> bool:
@@ -103,8 +105,8 @@ def index_file(path: Path) -> FileIndex:
     with path.open("rb") as f:
         for lexed in lex_file(f, idx.lex, path=path):
             _take(idx, lexed.opcode, lexed.record, -1, lexed.offset, lexed.length)
-        if idx.lex.cut_opcode == Opcode.CHUNK and idx.header is not None:
-            _take_cut_chunk(idx, f)
+        if not idx.lex.complete and idx.header is not None:
+            _take_what_follows_the_damage(idx, f)
     if idx.header is None:
         raise RecordingError(f"{path}: no MCAP header record")
     # storage order is the order of the walk; the sort is stable
@@ -146,6 +148,25 @@ def _take_chunk_records(idx: FileIndex, offset: int, length: int, inner: list) -
     idx.chunk_lengths.append(length)
     for op, inner_offset, rec in inner:
         _take(idx, op, rec, number, inner_offset)
+
+
+def _take_what_follows_the_damage(idx: FileIndex, f: BinaryIO) -> None:
+    """After a walk that stopped early: the chunks the summary indexes behind that point, else a cut-off chunk."""
+    stop = idx.lex.cut_offset if idx.lex.cut_offset is not None else idx.lex.end_offset
+    found = chunks_after(f, file_size(f), stop)
+    if found is not None:
+        for schema in found.schemas:
+            idx.schemas.setdefault(schema.id, schema)
+        for channel in found.channels:
+            idx.channels.setdefault(channel.id, channel)
+        for chunk in found.chunks:
+            _take(idx, Opcode.CHUNK, chunk.chunk, -1, chunk.offset, chunk.length)
+        idx.summary_notes = [*found.problems, f"{len(found.chunks)} chunks behind offset {stop} read at the "
+                                              f"offsets the summary gives"]
+        if any(chunk.offset == stop for chunk in found.chunks):
+            return  # the chunk where the walk stopped was read whole
+    if idx.lex.cut_opcode == Opcode.CHUNK:
+        _take_cut_chunk(idx, f)
 
 
 def _take_cut_chunk(idx: FileIndex, f: BinaryIO) -> None:
@@ -241,7 +262,8 @@ class McapRecording:
                 out.append(f"{f.path.name}: {f.lex.stop_reason}")
             if f.cut_chunk_note:
                 out.append(f"{f.path.name}: {f.cut_chunk_note}")
-            notes = [*f.lex.skipped, *f.damaged_chunks, *([f.lex.data_crc_problem] if f.lex.data_crc_problem else [])]
+            notes = [*f.lex.skipped, *f.damaged_chunks, *f.summary_notes,
+                     *([f.lex.data_crc_problem] if f.lex.data_crc_problem else [])]
             out.extend(f"{f.path.name}: {note}" for note in notes)
         return out
 
