@@ -161,8 +161,10 @@ def _take_what_follows_the_damage(idx: FileIndex, f: BinaryIO) -> None:
             idx.channels.setdefault(channel.id, channel)
         for chunk in found.chunks:
             _take(idx, Opcode.CHUNK, chunk.chunk, -1, chunk.offset, chunk.length)
-        idx.summary_notes = [*found.problems, f"{len(found.chunks)} chunks behind offset {stop} read at the "
-                                              f"offsets the summary gives"]
+        idx.summary_notes = list(found.problems)
+        if found.chunks:
+            idx.summary_notes.append(f"{len(found.chunks)} chunks behind offset {stop} read at the offsets the "
+                                     f"summary gives")
         if any(chunk.offset == stop for chunk in found.chunks):
             return  # the chunk where the walk stopped was read whole
     if idx.lex.cut_opcode == Opcode.CHUNK:

@@ -41,6 +41,8 @@ def recover(src: str | os.PathLike[str], dst: str | os.PathLike[str], *, compres
     _refuse_same_file(src, dst)
     if dst.is_dir():
         raise FileExistsError(f"dst: {dst} is a directory")
+    if not dst.parent.is_dir():
+        raise FileNotFoundError(f"dst: folder {dst.parent} does not exist")
     if dst.exists() and not overwrite:
         raise FileExistsError(f"dst: {dst} exists (pass overwrite=True to replace it)")
     rec = McapRecording(src, log_problems=False)
