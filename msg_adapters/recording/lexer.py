@@ -7,6 +7,12 @@ a chunk at the end. The reader, ``recover`` and the conformance checks all need 
 thing: walk the records in file order, parse them with the ``mcap`` library's record
 classes, skip unknown opcodes and unknown trailing record bytes (the spec's padding rule),
 and report *why* the walk stopped instead of raising mid-file.
+
+Every length is untrusted: it is compared with the bytes left in the file before anything
+is read, so a record claiming more than is there ends the walk ("truncated here") and is
+never an allocation. A record whose framing is intact but whose body does not parse is
+skipped and named; a chunk whose length field is garbled is read as long as its own fields
+say, when that fits. The data-section CRC (DataEnd) is checked on the way.
 """
 
 from __future__ import annotations
