@@ -22,20 +22,20 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from nodes.component import Component, In, Out, param
 from nodes.rclpy_host import run_component
+from nodes.share import model_weights_dir
 from tactile_field_ros.fusion.pose_sync import PoseBuffer
 from tactile_field_ros.sensors import segmentation as seg
 from tactile_field_ros.types import CameraIntrinsics, ImageFrame, PoseSample, VoxelGrid
 from tactile_field_ros.validation import ValidationError
 
 #: The trained tiny checkpoint shipped with the package.
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parents[1] / "tactile_field_ros" / "model" / "weights" / "tiny_tactile"
+DEFAULT_CHECKPOINT = model_weights_dir() / "tiny_tactile"
 VIEW_FRAME = "tactile_field_view"
 SEGMENTATION_MODES = ("none", "grabcut", "depth", "auto")
 DEPTH_ENCODINGS = ("16UC1", "32FC1")
@@ -92,8 +92,12 @@ class FieldPredictorNode(Component):
         if p.segmentation != "none" and not p.object_bbox_min:
             raise ValidationError(f"parameter 'segmentation': {p.segmentation!r} needs the object's box "
                                   "(object_bbox_min/object_bbox_max)")
-        self.box = None if p.segmentation == "none" else seg.ObjectBox(np.asarray(p.object_bbox_min, float),
-                                                                       np.asarray(p.object_bbox_max, float))
+        self.box = None
+        if p.segmentation != "none":
+            try:
+                self.box = seg.ObjectBox(np.asarray(p.object_bbox_min, float), np.asarray(p.object_bbox_max, float))
+            except ValidationError as exc:
+                raise ValidationError(f"parameters 'object_bbox_min'/'object_bbox_max': {exc}") from None
         self.transform = None
         if p.object_bbox_min:
             from tactile_field_ros.fusion import unit_cube_transform

@@ -122,6 +122,9 @@ def test_segmentation_needs_the_object_box(model) -> None:
         FieldPredictorNode(PredictorParams(segmentation="grabcut"), model=model)
     with pytest.raises(ValidationError, match="segmentation"):
         FieldPredictorNode(PredictorParams(segmentation="mask_rcnn"), model=model)
+    with pytest.raises(ValidationError, match="'object_bbox_min'/'object_bbox_max': ObjectBox: max"):
+        FieldPredictorNode(PredictorParams(segmentation="depth", object_bbox_min=[0.0, 0.0, 0.0],
+                                           object_bbox_max=[0.1, 0.1, 0.0]), model=model)
 
 
 def test_white_background_input_is_unchanged_without_segmentation(model) -> None:
