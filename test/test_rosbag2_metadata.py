@@ -25,6 +25,7 @@ from msg_adapters.recording.bag_metadata import (
     ROSBAG2_METADATA_NAME,
     TopicRecord,
     bag_metadata_dict,
+    bag_metadata_yaml,
     parse_bag_metadata,
 )
 from msg_adapters.recording.qos import dump_qos_profiles, parse_qos_profiles, resolve_qos
@@ -128,6 +129,30 @@ def test_record_values_match_rosbag2s(reference, ours) -> None:
         assert meta == by_name[meta["name"]], meta["name"]
     _check_consistent(theirs, reference)
     _check_consistent(mine, ours)
+
+
+def test_record_text_is_rosbag2s_given_its_figures(reference) -> None:
+    """Fed the reference bag's own figures, our text is rosbag2's byte for byte, custom_data aside.
+
+    yaml-cpp writes a custom value plain where PyYAML quotes it (``seed: 3`` / ``seed: '3'``); both
+    read back as the same strings, which test_record_values_match_rosbag2s checks.
+    """
+    theirs = _records(reference)[-1]
+    doc = parse_bag_metadata(theirs)
+    topics = [TopicRecord(t["topic_metadata"]["name"], t["topic_metadata"]["type"],
+                          dump_qos_profiles(t["topic_metadata"]["offered_qos_profiles"]),
+                          t["topic_metadata"]["type_description_hash"], t["message_count"])
+              for t in doc["topics_with_message_count"]]
+    start = doc["starting_time"]["nanoseconds_since_epoch"]
+    mine = bag_metadata_yaml(file_name=reference.name, topics=topics, start_ns=start,
+                             end_ns=start + doc["duration"]["nanoseconds"], message_count=doc["message_count"],
+                             compression="none", custom_data={k: str(v) for k, v in doc["custom_data"].items()})
+
+    def without_custom_data(text: str) -> str:
+        head, rest = text.split("\ncustom_data:\n", 1)
+        return head + "\n" + rest[rest.index("\nros_distro:"):]
+
+    assert without_custom_data(mine) == without_custom_data(theirs)
 
 
 def test_channel_metadata_matches_rosbag2s(reference, ours) -> None:

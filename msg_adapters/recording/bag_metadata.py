@@ -63,8 +63,8 @@ _YamlCppStyleDumper.add_representer(str, _represent_str)
 def _offered_profiles(topic: TopicRecord) -> list[dict[str, Any]]:
     """The topic's profiles as a YAML sequence (v9); a foreign channel's unreadable text gives none.
 
-    An unreadable text is kept untouched in the channel itself; writing ``[]`` here keeps the
-    record, and so the whole file, readable by rosbag2, which would otherwise refuse it.
+    ``recover`` copies channels from damaged files as they are; one unreadable QoS text must not make
+    the record itself unreadable (the channel keeps its text, which rosbag2 parses on its own).
     """
     try:
         return parse_qos_profiles(topic.qos_yaml)
@@ -107,9 +107,9 @@ def bag_metadata_dict(*, file_name: str, topics: list[TopicRecord], start_ns: in
 
 
 def dump_bag_metadata(doc: dict[str, Any]) -> str:
-    """YAML text of a BagMetadata mapping in yaml-cpp's layout (no line folding)."""
+    """YAML text of a BagMetadata mapping in yaml-cpp's layout (no line folding, no final newline)."""
     return yaml.dump(doc, Dumper=_YamlCppStyleDumper, sort_keys=False, default_flow_style=False,
-                     width=1 << 30, allow_unicode=True)
+                     width=1 << 30, allow_unicode=True).rstrip("\n")
 
 
 def bag_metadata_yaml(*, file_name: str, topics: list[TopicRecord], start_ns: int, end_ns: int,
