@@ -81,3 +81,18 @@ def test_as_numpy_reads_every_backend_form():
     for value in (np.arange(4, dtype=np.uint8), array.array("B", [0, 1, 2, 3]), bytes([0, 1, 2, 3]), [0, 1, 2, 3]):
         np.testing.assert_array_equal(_backend.as_numpy(value, np.uint8), [0, 1, 2, 3])
     np.testing.assert_array_equal(_backend.as_numpy(array.array("f", [0.5]), np.float64), [0.5])
+
+
+def test_byte_buffer_is_the_message_form_and_converters_pack_into_it():
+    buf, view = _backend.byte_buffer("sensor_msgs/msg/PointCloud2", 8)
+    view[:] = np.arange(8, dtype=np.uint8)
+    _assert_sequence_form(buf, np.uint8, "B", RCLPY)
+    assert list(buf) == list(range(8))  # the view writes into the value the message keeps
+    msg = _backend.make("sensor_msgs/msg/PointCloud2", data=buf)
+    assert np.shares_memory(_backend.as_numpy(msg.data, np.uint8), view)  # kept, not copied
+    from msg_adapters.convert.field import field_to_msg
+    from tactile_field_ros.types import VoxelGrid
+
+    field = field_to_msg(VoxelGrid.unit_cube(np.ones((2, 3, 4), np.float32), stamp=1))
+    _assert_sequence_form(field.data, np.uint8, "B", RCLPY)
+    assert len(field.data) == 2 * 3 * 4 * 16

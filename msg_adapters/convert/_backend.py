@@ -20,7 +20,7 @@ import numpy as np
 
 from msg_adapters.typestore import TYPESTORE, msg_class, normalize_typename, rclpy_available, to_store_instance
 
-__all__ = ["ROSIDL_DEFAULTS", "as_numpy", "make", "plain_factory"]
+__all__ = ["ROSIDL_DEFAULTS", "as_numpy", "byte_buffer", "make", "plain_factory"]
 
 # rosbags Nodetype values: BASE=1, NAME=2, ARRAY=3 (fixed size), SEQUENCE=4 (variable size).
 _BASE, _NAME, _ARRAY, _SEQUENCE = 1, 2, 3, 4
@@ -63,6 +63,20 @@ def plain_factory(typename: str) -> type:
     return _class(normalize_typename(typename))
 
 
+def byte_buffer(typename: str, nbytes: int) -> tuple[Any, np.ndarray]:
+    """A zeroed ``uint8[]`` value of ``nbytes`` in the form ``typename``'s class keeps, and a numpy view of it.
+
+    Why: a converter packing a large payload (a 100^3 field is 16 MB) writes straight into the buffer
+    the message will hold. rclpy keeps ``array.array``, which cannot wrap numpy memory, so packing
+    into numpy first and converting costs a second pass over the bytes.
+    """
+    if _is_rosbags(_class(normalize_typename(typename))):
+        arr = np.zeros(nbytes, dtype=np.uint8)
+        return arr, arr
+    buf = array.array("B", b"\0") * nbytes
+    return buf, np.frombuffer(buf, dtype=np.uint8)
+
+
 def _default(nodetype: int, spec: Any) -> Any:
     """The zero value rosidl gives a rosbags field (rclpy does this itself; rosbags has no defaults)."""
     if nodetype == _BASE:
@@ -78,11 +92,16 @@ def _default(nodetype: int, spec: Any) -> Any:
 
 
 def _numeric(value: Any, base: str, nodetype: int, rosbags: bool) -> Any:
+    if (not rosbags and nodetype == _SEQUENCE and isinstance(value, array.array)
+            and value.typecode == _ARRAY_TYPECODES.get(base)):
+        return value  # already rclpy's form (e.g. from byte_buffer): kept, not copied
     dtype = _NUMPY_DTYPES[base]
     arr = np.ascontiguousarray(np.asarray(value, dtype=dtype).reshape(-1))
     if rosbags or nodetype == _ARRAY or base == "bool":
         return arr  # rclpy takes numpy for fixed-size arrays; bool sequences stay a list below
-    return array.array(_ARRAY_TYPECODES[base], arr.tobytes())
+    out = array.array(_ARRAY_TYPECODES[base])
+    out.frombytes(arr.view(np.uint8))  # one copy straight from the buffer (tobytes() first would make two)
+    return out
 
 
 def _as_store(value: Any, nodetype: int, spec: Any) -> Any:
@@ -111,6 +130,9 @@ def _build(cls: type, name: str, values: dict[str, Any]) -> Any:
     declared = ROSIDL_DEFAULTS.get(name, {}) if rosbags else {}
     foreign_possible = rosbags and rclpy_available()  # nested values may be rclpy messages
     kwargs: dict[str, Any] = {}
+    # rclpy's __init__ copies a numeric sequence into a new array.array, and so do its setters unless
+    # the message checks its fields (rosidl's check_fields): then a setter keeps the array it is given.
+    after_init: dict[str, Any] = {}
     for fname, (nodetype, spec) in fields:
         nodetype = int(nodetype)
         if fname not in values:
@@ -124,12 +146,20 @@ def _build(cls: type, name: str, values: dict[str, Any]) -> Any:
                 value = _numeric(value, inner_spec[0], nodetype, rosbags)
                 if not rosbags and inner_spec[0] == "bool" and nodetype == _SEQUENCE:
                     value = [bool(v) for v in value]
+                elif isinstance(value, array.array):
+                    after_init[fname] = value
+                    continue
             elif foreign_possible:
                 value = _as_store(value, nodetype, spec)
         elif nodetype == _NAME and foreign_possible:
             value = _as_store(value, nodetype, spec)
         kwargs[fname] = value
-    return cls(**kwargs)
+    if after_init and "_check_fields" in getattr(cls, "__slots__", ()):
+        msg = cls(check_fields=True, **kwargs)
+        for fname, value in after_init.items():
+            setattr(msg, fname, value)
+        return msg
+    return cls(**kwargs, **after_init)
 
 
 def make(typename: str, **values: Any) -> Any:

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from msg_adapters.convert._backend import make
+from msg_adapters.convert._backend import byte_buffer, make
 from msg_adapters.convert.pointcloud import POINTCLOUD2_TYPE, cloud_view
 from msg_adapters.convert.stamps import header_msg, read_header
 from tactile_field_ros.types import ValidationError, VoxelGrid
@@ -45,7 +45,8 @@ def field_to_msg(grid: VoxelGrid) -> Any:
             f"VoxelGrid.values: shape {grid.shape}; the field message needs >= 2 voxels per axis to carry the bounds"
         )
     xs, ys, zs = (c.astype(np.float32) for c in grid.axis_centres())
-    packed = np.empty((d, h, w, 4), dtype="<f4")
+    data, raw = byte_buffer(POINTCLOUD2_TYPE, d * h * w * 16)  # packed in place, in the message's own buffer
+    packed = raw.view("<f4").reshape(d, h, w, 4)
     packed[..., 0] = xs[:, None, None]
     packed[..., 1] = ys[None, :, None]
     packed[..., 2] = zs[None, None, :]
@@ -63,7 +64,7 @@ def field_to_msg(grid: VoxelGrid) -> Any:
         is_bigendian=False,
         point_step=16,
         row_step=16 * w,
-        data=packed.reshape(-1).view(np.uint8),
+        data=data,
         is_dense=True,
     )
 

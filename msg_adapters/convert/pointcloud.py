@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from msg_adapters.convert._backend import as_numpy, make
+from msg_adapters.convert._backend import as_numpy, byte_buffer, make
 from msg_adapters.convert.stamps import header_msg, read_header
 from tactile_field_ros.types import TactileCloud, ValidationError
 
@@ -153,7 +153,8 @@ def build_cloud(
         specs.append((name, native.newbyteorder("<"), offset))
         offset += native.itemsize
     point_step = offset
-    packed = np.empty(count, dtype=np.dtype({
+    data, raw = byte_buffer(POINTCLOUD2_TYPE, count * point_step)  # packed in the message's own buffer
+    packed = raw.view(np.dtype({
         "names": [s[0] for s in specs], "formats": [s[1] for s in specs],
         "offsets": [s[2] for s in specs], "itemsize": point_step,
     }))
@@ -168,7 +169,7 @@ def build_cloud(
         is_bigendian=False,
         point_step=point_step,
         row_step=point_step * width,
-        data=packed.view(np.uint8),
+        data=data,
         is_dense=bool(is_dense),
     )
 
