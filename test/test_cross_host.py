@@ -6,7 +6,8 @@ The local host replays the recording through gelsight + tactile_fusion in one pr
 graph is the installed executables started with ``ros2 run``, each its own process, fed by the real
 ``ros2 bag play`` over DDS loopback. Both read the same parameter file, which has tactile_fusion
 publish the field once the capture's last contact frame is fused: a graph that lost a frame never
-publishes it, so "no field" and "a different field" both fail here.
+publishes it, so "no field" and "a different field" both fail here. ``ros2 bag record -s mcap -a``
+runs beside the rclpy graph; what it writes must read back whole and replay into the local host.
 """
 
 from __future__ import annotations
