@@ -3,7 +3,8 @@
 """``ros2 bag info`` reads our recordings and reports what ``tactile-field info`` reports.
 
 The recordings are the two kinds users open first: a capture as ``tactile-field synth`` writes it
-and the demo's message tour (one message of every type the package speaks).
+and the demo's message tour (one message of every type the package speaks); and the other way round,
+a bag directory ``ros2 bag record`` wrote, which ``tactile-field info`` must describe as rosbag2 does.
 """
 
 from __future__ import annotations
@@ -14,21 +15,22 @@ from pathlib import Path
 
 import pytest
 from ros2_support import run_bounded
-from rosbag2_support import info_figures, small_capture
+from rosbag2_support import info_figures, record_reference_bag, small_capture
 
 from nodes.cli import main as cli
 from nodes.demo import message_tour
 
 
 @pytest.fixture(scope="module")
-def recordings(tmp_path_factory) -> dict[str, Path]:
+def recordings(ros2, tmp_path_factory) -> dict[str, Path]:
     out = tmp_path_factory.mktemp("info")
     with contextlib.redirect_stdout(io.StringIO()):
         message_tour(out)
-    return {"capture": small_capture(out), "demo": out / "messages.mcap"}
+    rosbag2_dir = record_reference_bag(out, ros2).parent
+    return {"capture": small_capture(out), "demo": out / "messages.mcap", "rosbag2": rosbag2_dir}
 
 
-@pytest.mark.parametrize("kind", ["capture", "demo"])
+@pytest.mark.parametrize("kind", ["capture", "demo", "rosbag2"])
 def test_ros2_bag_info_agrees_with_tactile_field_info(ros2, recordings, kind) -> None:
     path = recordings[kind]
     theirs = run_bounded(["ros2", "bag", "info", str(path)], ros2, 60)
@@ -38,7 +40,7 @@ def test_ros2_bag_info_agrees_with_tactile_field_info(ros2, recordings, kind) ->
         assert cli(["info", str(path)]) == 0
     ours = info_figures(text.getvalue())
     assert info_figures(theirs.output) == ours
-    assert len(ours.topics) >= (7 if kind == "capture" else 9) and ours.message_count > 0
+    assert len(ours.topics) >= {"capture": 7, "demo": 9, "rosbag2": 3}[kind] and ours.message_count > 0
 
 
 def test_ros2_bag_play_takes_the_demo_recording(ros2, recordings) -> None:
