@@ -318,8 +318,8 @@ class LocalHost:
         for comp in self.components:
             try:
                 comp.on_shutdown()
-            except Exception as exc:  # noqa: BLE001 - keep shutting the rest down
-                errors.append(f"{comp.name}: {exc}")
+            except Exception as exc:  # noqa: BLE001 - classified like a handler; the rest still shut down
+                self._handler_failed(comp.name, "<shutdown>", self.now_ns, exc)
         # Messages published during shutdown (e.g. a final field) still reach the sinks.
         self.run()
         for sink in self._sinks:

@@ -127,3 +127,45 @@ def test_recorded_bytes_of_another_type_or_garbled_are_bad_input() -> None:
     host.close()
     assert by_reason(stats.dropped) == {("picky", TOPIC, "UndecodableMessage"): 2} and not stats.errors
     assert picky.seen == [1]
+
+
+class ShutdownFails(Component):
+    """An on_shutdown that raises what it is told to."""
+
+    name = "shutdown_fails"
+
+    def __init__(self, exc: Exception) -> None:
+        super().__init__()
+        self.exc = exc
+
+    def on_shutdown(self) -> None:
+        raise self.exc
+
+
+class ClosedSink:
+    def __init__(self) -> None:
+        self.closed = False
+
+    def wants(self, topic: str) -> bool:
+        return True
+
+    def write(self, topic: str, typename: str, stamp_ns: int, payload) -> None:
+        pass
+
+    def close(self) -> None:
+        self.closed = True
+
+
+@pytest.mark.parametrize(("exc", "fails"), [(ValidationError("nothing to fuse"), False),
+                                            (AttributeError("no such thing"), True)])
+def test_on_shutdown_gets_the_same_policy_and_sinks_are_flushed_anyway(exc: Exception, fails: bool) -> None:
+    host = LocalHost([ShutdownFails(exc)])
+    sink = ClosedSink()
+    host.add_sink(sink)
+    if fails:
+        with pytest.raises(HandlerErrors, match="shutdown_fails on <shutdown>: 1 x AttributeError"):
+            host.close()
+    else:
+        host.close()
+        assert host.stats.dropped == {("shutdown_fails", "<shutdown>", "ValidationError"): 1}
+    assert sink.closed
