@@ -349,3 +349,42 @@ def test_recording_over_the_replayed_file_is_refused(tmp_path, capsys, recording
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "a recording being replayed" in err[0], err
         assert source.read_bytes() == before
+
+
+def _manifest(**changes) -> dict:
+    from tactile_field_ros.model.dataset import FORMAT, VERSION
+
+    shard = "shard_00000.safetensors"
+    base = {"format": FORMAT, "version": VERSION, "views": 2, "image_size": [8, 8], "grid_shape": [4, 4, 4],
+            "objects": [{"id": "a", "kind": "heavy", "split": "test", "shard": shard}], "shards": [shard]}
+    return {**base, **changes}
+
+
+#: Damaged dataset manifests -> what the one error line says about them.
+DAMAGED_MANIFESTS = [
+    (b"\xff\xfe\x00garbage", "not a text file"),
+    (b"[1, 2]", "expected a JSON object, got list"),
+    (_manifest(objects="x"), "'objects' must be a list, got str"),
+    (_manifest(objects=[5]), r"objects\[0\] must be an object, got int"),
+    (_manifest(objects=[{"id": 1, "split": "test", "shard": "s"}]), r"objects\[0\] needs a string 'id'"),
+    (_manifest(objects=[{"id": "a", "split": "dev", "shard": "shard_00000.safetensors"}]), "split 'dev'"),
+    (_manifest(objects=[{"id": "a", "split": "test", "shard": "other"}]), "shard 'other' is not in 'shards'"),
+    (_manifest(views="3"), "'views' must be a positive integer"),
+    (_manifest(image_size=[64]), "'image_size' must be a list of 2 positive integers"),
+    (_manifest(grid_shape=[0, 4, 4]), "'grid_shape' must be a list of 3 positive integers"),
+    (_manifest(shards={"a": 1}), "'shards' must be a list of file names"),
+]
+
+
+@pytest.mark.parametrize(("content", "problem"), DAMAGED_MANIFESTS)
+def test_a_damaged_dataset_manifest_is_one_line_naming_it(tmp_path, capsys, content, problem: str) -> None:
+    import json
+    import re
+
+    dataset = tmp_path / "dataset"
+    dataset.mkdir()
+    manifest = dataset / "manifest.json"
+    manifest.write_bytes(content if isinstance(content, bytes) else json.dumps(content).encode())
+    line = _check_one_failure(["evaluate", str(dataset), "--out", str(tmp_path / "eval"), "--baseline", "none",
+                               "--quiet"], tmp_path, capsys)
+    assert re.search(rf"{manifest}: .*{problem}", line), line

@@ -145,9 +145,13 @@ def read_manifest(root: str | os.PathLike[str]) -> dict[str, Any]:
     if not path.is_file():
         raise ValidationError(f"dataset {root}: no manifest.json")
     try:
-        manifest = json.loads(path.read_text())
+        manifest = json.loads(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ValidationError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from exc
     except json.JSONDecodeError as exc:
         raise ValidationError(f"{path}: not valid JSON: {exc}") from exc
+    if not isinstance(manifest, dict):
+        raise ValidationError(f"{path}: expected a JSON object, got {type(manifest).__name__}")
     if manifest.get("format") != FORMAT:
         raise ValidationError(f"{path}: format {manifest.get('format')!r}, expected {FORMAT!r}")
     if manifest.get("version") != VERSION:
@@ -155,7 +159,37 @@ def read_manifest(root: str | os.PathLike[str]) -> dict[str, Any]:
     for key in ("views", "image_size", "grid_shape", "objects", "shards"):
         if key not in manifest:
             raise ValidationError(f"{path}: missing {key!r}")
+    _check_manifest_layout(path, manifest)
     return manifest
+
+
+def _check_manifest_layout(path: Path, manifest: dict[str, Any]) -> None:
+    """The types of the manifest's entries, so a damaged file is one error naming the key, not a TypeError later."""
+    def positive_ints(value: Any, n: int | None) -> bool:
+        return (isinstance(value, list) and (n is None or len(value) == n) and bool(value)
+                and all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in value))
+
+    for key, n in (("views", None), ("image_size", 2), ("grid_shape", 3)):
+        value = [manifest[key]] if key == "views" else manifest[key]
+        if not positive_ints(value, n):
+            wanted = "a positive integer" if n is None else f"a list of {n} positive integers"
+            raise ValidationError(f"{path}: {key!r} must be {wanted}, got {str(manifest[key])[:80]}")
+    shards = manifest["shards"]
+    if not isinstance(shards, list) or not all(isinstance(s, str) for s in shards):
+        raise ValidationError(f"{path}: 'shards' must be a list of file names")
+    objects = manifest["objects"]
+    if not isinstance(objects, list):
+        raise ValidationError(f"{path}: 'objects' must be a list, got {type(objects).__name__}")
+    for i, entry in enumerate(objects):
+        if not isinstance(entry, dict):
+            raise ValidationError(f"{path}: objects[{i}] must be an object, got {type(entry).__name__}")
+        for key in ("id", "split", "shard"):
+            if not isinstance(entry.get(key), str):
+                raise ValidationError(f"{path}: objects[{i}] needs a string {key!r}, got {str(entry.get(key))[:80]}")
+        if entry["split"] not in SPLITS:
+            raise ValidationError(f"{path}: objects[{i}] split {entry['split']!r} is not one of {SPLITS}")
+        if entry["shard"] not in shards:
+            raise ValidationError(f"{path}: objects[{i}] shard {entry['shard']!r} is not in 'shards'")
 
 
 def load_object(root: str | os.PathLike[str], entry: dict[str, Any]) -> dict[str, np.ndarray]:
