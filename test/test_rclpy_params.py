@@ -190,32 +190,53 @@ def test_declared_types_come_from_the_dataclass_not_the_default(ros_context, tmp
 
 def test_ros2_param_set_validates_like_the_dataclass_and_applies_live_values(ros2_install: dict[str, str],
                                                                             tmp_path: Path) -> None:
+    """``ros2 param set`` itself twice (a live change, a refusal); the other requests over the same service."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
     from ros2_support import RosProcess, run_bounded
 
-    env = ros2_install
     fqn = "/t_param_set/planner"
-
-    def param(*args: str) -> str:
-        done = run_bounded(["ros2", "param", *args], env, timeout_s=60)
-        return done.output
-
     cmd = ["ros2", "run", "tactile_field_ros", "planner", "--ros-args", "-r", "__ns:=/t_param_set",
            "-p", "time_limit:=1", "-p", "start:=[-1, 0, 0]"]  # ints for doubles, as a YAML file may write them
-    with RosProcess(cmd, env, log_path=tmp_path / "planner.log") as planner:
-        assert planner.wait_for_output("planner ready", 120), planner.output_so_far()[-2000:]
-        assert "Double value is: 1.0" in param("get", "--no-daemon", fqn, "time_limit")
-        assert "Double values are: [-1.0, 0.0, 0.0]" in param("get", "--no-daemon", fqn, "start")
-        assert "Set parameter successful" in param("set", "--no-daemon", fqn, "tau", "0.5")
-        assert "Double value is: 0.5" in param("get", "--no-daemon", fqn, "tau")
-        assert "Set parameter successful" in param("set", "--no-daemon", fqn, "time_limit", "2")  # int for double
-        assert "Double value is: 2.0" in param("get", "--no-daemon", fqn, "time_limit")
-        refused = param("set", "--no-daemon", fqn, "tau", "1.5")
-        assert "Setting parameter failed" in refused and "tau" in refused, refused
-        refused = param("set", "--no-daemon", fqn, "mode", "fast")
-        assert "Setting parameter failed" in refused and "'mode'" in refused and "not one of" in refused, refused
-        refused = param("set", "--no-daemon", fqn, "start", "[0.0, 0.0, 0.0]")
-        assert "Setting parameter failed" in refused and "read-only" in refused, refused
-        assert planner.wait_for_output("tau=0.5", 30)
-        result = planner.stop()
+    context = Context()
+    rclpy.init(args=[], context=context)
+    probe = rclpy.create_node("param_probe", context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(probe)
+
+    def wait(future):
+        executor.spin_until_future_complete(future, timeout_sec=30)
+        assert future.done(), "no answer from the parameter service"
+        return future.result()
+
+    try:
+        with RosProcess(cmd, ros2_install, log_path=tmp_path / "planner.log") as planner:
+            assert planner.wait_for_output("planner ready", 120), planner.output_so_far()[-2000:]
+            client = AsyncParameterClient(probe, fqn)
+            assert client.wait_for_services(timeout_sec=60)
+            values = wait(client.get_parameters(["time_limit", "start"])).values
+            assert values[0].double_value == 1.0 and list(values[1].double_array_value) == [-1.0, 0.0, 0.0]
+
+            out = run_bounded(["ros2", "param", "set", "--no-daemon", fqn, "tau", "0.5"], ros2_install, 60).output
+            assert "Set parameter successful" in out, out
+            out = run_bounded(["ros2", "param", "set", "--no-daemon", fqn, "mode", "fast"], ros2_install, 60).output
+            assert "Setting parameter failed" in out and "'mode'" in out and "not one of" in out, out
+
+            results = wait(client.set_parameters([Parameter("time_limit", value=2)])).results  # int for double
+            assert results[0].successful, results
+            results = wait(client.set_parameters([Parameter("tau", value=1.5)])).results
+            assert not results[0].successful and "tau" in results[0].reason
+            results = wait(client.set_parameters([Parameter("start", value=[0.0, 0.0, 0.0])])).results
+            assert not results[0].successful and "read-only" in results[0].reason
+            values = wait(client.get_parameters(["tau", "time_limit", "mode"])).values
+            assert (values[0].double_value, values[1].double_value, values[2].string_value) == (0.5, 2.0, "threshold")
+            assert planner.wait_for_output("time_limit=2.0", 30)
+            result = planner.stop()
+    finally:
+        probe.destroy_node()
+        rclpy.shutdown(context=context)
     assert result.returncode == 0, result.output[-2000:]
-    assert "time_limit=2.0" in result.output
+    assert "parameters changed: tau=0.5" in result.output
