@@ -158,7 +158,7 @@ def recording_sample(recording: str | os.PathLike[str], split: str, params: Buil
         source = f"rendered (evaluation_views, {params.background} background)"
     object_id = str(meta.get("name") or recording.stem)
     info = {"recording": recording.name, "views_source": source, "frames_fused": int(fused.fusion.frames_fused),
-            **{key: meta[key] for key in ("kind", "seed", "design") if key in meta},
+            **{key: meta[key] for key in ("kind", "seed", "design", "object_pose_world") if key in meta},
             **gt.transform.as_metadata()}
     return ObjectSample(object_id=object_id, kind=str(meta.get("kind", "unknown")), split=split, images=images,
                         c2w=c2w, intrinsics=k, field=gt.grid.values.astype(np.float32), metadata=info)

@@ -135,8 +135,9 @@ def scene_inputs(obj: Any, metadata: dict[str, Any], c2w_unit: np.ndarray, k: np
     """One dataset view rendered on its table and segmented: (segmented, raw) (3, H, W) uint8 inputs, mask IoU.
 
     The view's camera (unit-cube pose, intrinsics at the network's size) is put back in metres and
-    rendered at ``scene_size`` with the object standing on the table plane z = 0 of its own frame, as
-    synthetic captures place it; the mask is scored against the renderer's silhouette.
+    rendered at ``scene_size`` with the object where its capture placed it on the table
+    (``object_pose_world``, so the lighting is the stored view's; standing at the world origin when the
+    entry does not say); the mask is scored against the renderer's silhouette.
     """
     import cv2
 
@@ -152,7 +153,10 @@ def scene_inputs(obj: Any, metadata: dict[str, Any], c2w_unit: np.ndarray, k: np
     c2o = np.array(c2w_unit, dtype=np.float64)
     c2o[:3, 3] = transform.to_metric(c2o[:3, 3][None])[0]
     intr = CameraIntrinsics(0, "camera_color_optical_frame", w, h, np.asarray(k, float)).scaled(*scene_size)
-    frame = render_scene_frame(obj, intr, Pose.from_matrix(c2o), seed=seed)
+    place = metadata.get("object_pose_world")
+    object_in_world = Pose.identity() if place is None else Pose(np.asarray(place["position"], float),
+                                                                 np.asarray(place["orientation_xyzw"], float))
+    frame = render_scene_frame(obj, intr, object_in_world @ Pose.from_matrix(c2o), object_in_world, seed=seed)
     box = seg.ObjectBox(*obj.bbox)
     if segmentation == "grabcut":
         mask = seg.grabcut_mask(frame.rgb, box, frame.camera_in_object, frame.k)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from nodes.evaluate import EvalParams, evaluate, scene_inputs, synthetic_object
 from nodes.field_predictor import DEFAULT_CHECKPOINT
@@ -35,16 +36,19 @@ def _sample(kind: str, seed: int, split: str) -> ObjectSample:
     inside = obj.sdf(transform.to_metric(voxel_centres((GRID,) * 3))) < 0
     field = np.where(inside, 0.3, 0.0).astype(np.float32).reshape((GRID,) * 3)
     intr = d435_intrinsics(SIZE, SIZE)
+    # placed as a capture places it: off the world origin, turned about z (the lighting moves with it)
+    place = Pose(np.array([0.45, 0.1, 0.0]), Rotation.from_euler("z", 0.7 * seed).as_quat())
     images, c2w = [], []
-    for i, cam in enumerate(evaluation_views(obj, Pose.identity(), intr, 12)[2:2 + 5 * VIEWS:5]):
-        res = render_view(obj, intr, cam, Pose.identity(), rng=np.random.default_rng([seed, i]))
+    for i, cam in enumerate(evaluation_views(obj, place, intr, 12)[2:2 + 5 * VIEWS:5]):
+        res = render_view(obj, intr, cam, place, rng=np.random.default_rng([seed, i]))
         rgb = res.rgb.copy()
         rgb[~res.silhouette] = 255
         images.append(rgb.transpose(2, 0, 1))
-        m = cam.as_matrix()
+        m = (place.inverse() @ cam).as_matrix()
         m[:3, 3] = transform.to_unit(m[:3, 3][None])[0]
         c2w.append(m)
-    meta = {"kind": kind, "seed": seed, "design": obj.design, **transform.as_metadata()}
+    meta = {"kind": kind, "seed": seed, "design": obj.design, **transform.as_metadata(),
+            "object_pose_world": {"position": place.position.tolist(), "orientation_xyzw": place.orientation.tolist()}}
     return ObjectSample(f"{kind}-{seed}", kind, split, np.stack(images), np.stack(c2w),
                         np.repeat(intr.k[None], VIEWS, axis=0), field, meta)
 
