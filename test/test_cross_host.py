@@ -153,12 +153,12 @@ def _assert_same_field(field: VoxelGrid, local: VoxelGrid) -> None:
     np.testing.assert_array_equal(field.values, local.values)
 
 
-def test_bag_play_into_the_rclpy_graph_fuses_the_local_hosts_field(capture, rclpy_run) -> None:
+def test_bag_play_into_the_rclpy_graph_fuses_the_local_hosts_field(rclpy_run, capture) -> None:
     _assert_same_field(rclpy_run.field, capture.local_field)
     assert int((capture.local_field.values > capture.local_field.values.min()).sum()) > 0
 
 
-def test_what_ros2_bag_record_wrote_reads_back(capture, rclpy_run) -> None:
+def test_what_ros2_bag_record_wrote_reads_back(rclpy_run, capture) -> None:
     """Every topic of the running graph, fully qualified, with the counts it carried; every message decodes."""
     recorded = open_recording(rclpy_run.bag)
     topics = {t.name: t for t in recorded.topics()}
@@ -173,7 +173,7 @@ def test_what_ros2_bag_record_wrote_reads_back(capture, rclpy_run) -> None:
     assert decoded == recorded.message_count() == sum(t.count for t in topics.values())
 
 
-def test_tactile_field_replay_of_the_rosbag2_recording_fuses_the_same_field(capture, rclpy_run, tmp_path) -> None:
+def test_tactile_field_replay_of_the_rosbag2_recording_fuses_the_same_field(rclpy_run, capture, tmp_path) -> None:
     """The bag rosbag2 wrote (fully qualified names, receive-time log stamps) replays into the local host.
 
     Only tactile_fusion runs: the bag already holds the rclpy gelsight's contact points, so the local
