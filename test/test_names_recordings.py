@@ -49,6 +49,9 @@ def test_capture_recordings_hold_fully_qualified_names(tmp_path):
     # A filter naming the topic either way finds it.
     assert len(list(open_recording(path).messages(topics=["gelsight/pressure"]))) == 2
     assert len(list(open_recording(path).messages(topics=["/gelsight/pressure"]))) == 2
+    cursor = open_recording(path).cursor()  # the rosbag2-style reader filters the same way
+    cursor.set_filter(["tf_like/pressure"])
+    assert cursor.has_next() and cursor.read_next()[0] == "/tf_like/pressure" and not cursor.has_next()
 
 
 def test_a_recording_with_relative_names_still_replays(tmp_path):

@@ -458,8 +458,8 @@ class BagCursor:
 
     def set_filter(self, topics: Iterable[str]) -> None:
         """Only yield these topics from now on."""
-        self._filter = set([topics] if isinstance(topics, str) else topics)
-        if self._peeked is not None and self._peeked[2].topic not in self._filter:
+        self._filter = root_qualified_set([topics] if isinstance(topics, str) else topics)
+        if self._peeked is not None and root_qualified(self._peeked[2].topic) not in self._filter:
             self._peeked = None
 
     def reset_filter(self) -> None:
@@ -469,7 +469,7 @@ class BagCursor:
     def _advance(self):
         if self._peeked is None:
             for item in self._it:
-                if self._filter is None or item[2].topic in self._filter:
+                if self._filter is None or root_qualified(item[2].topic) in self._filter:
                     self._peeked = item
                     break
         return self._peeked
