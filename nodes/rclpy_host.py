@@ -353,7 +353,7 @@ def run_node(name: str, build: Callable[[], Any], argv: Sequence[str] | None = N
     try:
         rclpy.init(args=list(argv) if argv is not None else sys.argv,
                    signal_handler_options=SignalHandlerOptions.NO)
-    except rclpy_implementation.RCLInvalidROSArgsError as exc:  # e.g. a parameter file rcl cannot parse
+    except rclpy_implementation.RCLError as exc:  # bad --ros-args: a parameter file rcl cannot find or parse
         print(f"{name}: {_refusal_line(exc)}", file=sys.stderr)
         return EXIT_REFUSED
     node = None

@@ -203,3 +203,17 @@ def test_recorder_finishes_its_file_on_sigint(ros2_install: dict[str, str], tmp_
     recording = tmp_path / "recording.mcap"
     assert recording.is_file(), "the recorder wrote no file"
     assert open_recording(recording).complete, "the recording has no summary/footer: not closed on SIGINT"
+
+
+def test_a_parameter_file_rcl_cannot_read_is_refused_in_one_line(ros2_install: dict[str, str],
+                                                                  tmp_path: Path) -> None:
+    from ros2_support import run_bounded
+
+    mixed = tmp_path / "mixed.yaml"
+    mixed.write_text("planner:\n  ros__parameters:\n    start: [1, 2.5, 0]\n")  # rcl: one type per list
+    for path, expected in ((mixed, "Sequence should be of same type"), (tmp_path / "missing.yaml", "opening")):
+        result = run_bounded(_ros_run("planner", ["--params-file", str(path)]), ros2_install, START_TIMEOUT_S)
+        assert result.returncode == EXIT_REFUSED, result.output[-3000:]
+        assert "Traceback" not in result.output, result.output
+        ours = [line for line in result.output.splitlines() if line.startswith("planner: ")]
+        assert len(ours) == 1 and str(path) in ours[0] and expected in ours[0], result.output
