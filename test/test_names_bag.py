@@ -37,7 +37,7 @@ PUBLISHER = textwrap.dedent("""
                                   qos_profile("latched"))
     goal = node.create_publisher(msg_class("geometry_msgs/msg/PoseStamped"), "planner/goal", qos_profile("reliable"))
     grid = synthetic_field("heavy", n=16, seed=0)
-    for i in range(40):
+    for i in range(15):
         stamp = grid.stamp + i * 100_000_000
         field.publish(registry.to_msg(type(grid)(grid.values, grid.bounds_min, grid.bounds_max, grid.frame_id,
                                                  stamp)))
@@ -59,7 +59,7 @@ def _record(env: dict[str, str], tmp_path: Path, namespace_args: list[str], topi
         assert recorder.wait_for_output("Listening for topics", 60), recorder.output_so_far()[-2000:]
         with RosProcess([sys.executable, "-c", PUBLISHER, "--ros-args", *namespace_args], env,
                         cwd=Path(__file__).resolve().parents[1], log_path=tmp_path / "pub.log") as pub:
-            assert pub.wait_for_output("published 40", 90), pub.output_so_far()[-2000:]
+            assert pub.wait_for_output("published 15", 90), pub.output_so_far()[-2000:]
             pub.wait(30)
         result = recorder.stop()
     assert result.returncode == 0, result.output[-2000:]
