@@ -119,9 +119,8 @@ def test_record_values_match_rosbag2s(reference, ours) -> None:
     theirs, mine = parse_bag_metadata(_records(reference)[-1]), parse_bag_metadata(_records(ours)[-1])
     for key in ("version", "storage_identifier", "compression_format", "compression_mode", "ros_distro"):
         assert mine[key] == theirs[key], key
-    # yaml-cpp reads custom_data values as strings whatever their plain-scalar look (seed: 3 is "3")
-    assert {k: str(v) for k, v in mine["custom_data"].items()} == \
-           {k: str(v) for k, v in theirs["custom_data"].items()} == REFERENCE_CUSTOM_DATA
+    # strings, as yaml-cpp reads them back, though rosbag2 writes seed: 3 plain and we write '3'
+    assert mine["custom_data"] == theirs["custom_data"] == REFERENCE_CUSTOM_DATA
     by_name = {t["topic_metadata"]["name"]: t["topic_metadata"] for t in theirs["topics_with_message_count"]}
     assert sorted(by_name) == sorted(t for t, _, _ in REFERENCE_TOPICS)
     for topic in mine["topics_with_message_count"]:
@@ -146,7 +145,7 @@ def test_record_text_is_rosbag2s_given_its_figures(reference) -> None:
     start = doc["starting_time"]["nanoseconds_since_epoch"]
     mine = bag_metadata_yaml(file_name=reference.name, topics=topics, start_ns=start,
                              end_ns=start + doc["duration"]["nanoseconds"], message_count=doc["message_count"],
-                             compression="none", custom_data={k: str(v) for k, v in doc["custom_data"].items()})
+                             compression="none", custom_data=doc["custom_data"])
 
     def without_custom_data(text: str) -> str:
         head, rest = text.split("\ncustom_data:\n", 1)
@@ -204,6 +203,16 @@ def test_qos_text_forms_rosbag2_has_written() -> None:
     for bad in ("history: [", "just text", "- 1\n- 2"):
         with pytest.raises(ValueError, match="offered_qos_profiles"):
             parse_qos_profiles(bad)
+
+
+def test_unreadable_records_are_refused_with_their_field() -> None:
+    for custom in ("custom_data:\n  a: [1, 2]", "custom_data:\n  a:\n    b: c"):
+        with pytest.raises(ValueError, match="custom_data"):
+            parse_bag_metadata(f"version: 9\n{custom}")
+    assert parse_bag_metadata("version: 9\ncustom_data: ~")["custom_data"] is None
+    for not_a_mapping in ("- 1", "rosbag2_bagfile_information: 5", "version: [", "'text'"):
+        with pytest.raises(ValueError, match="serialized_metadata"):
+            parse_bag_metadata(not_a_mapping)
 
 
 def test_unreadable_foreign_qos_text_keeps_the_record_readable() -> None:

@@ -122,11 +122,22 @@ def bag_metadata_yaml(*, file_name: str, topics: list[TopicRecord], start_ns: in
 
 
 def parse_bag_metadata(text: str) -> dict[str, Any]:
-    """Parse a ``serialized_metadata`` YAML (any version); tolerates the wrapped metadata.yaml form."""
+    """Parse a ``serialized_metadata`` YAML (any version); tolerates the wrapped metadata.yaml form.
+
+    ``custom_data`` is rosbag2's string -> string map: rosbag2 writes ``seed: 3`` plain, and reads it
+    back as the string "3", so its values are read untyped here too (not as YAML's int 3).
+    """
     try:
         data = yaml.safe_load(text) or {}
+        untyped = yaml.load(text, Loader=yaml.BaseLoader) or {}
     except yaml.YAMLError as exc:
         raise ValueError(f"serialized_metadata: not valid YAML ({exc.__class__.__name__})") from None
-    if not isinstance(data, dict):
+    info = data.get(BAGFILE_INFORMATION_KEY, data) if isinstance(data, dict) else None
+    if not isinstance(info, dict):
         raise ValueError("serialized_metadata: expected a YAML mapping")
-    return data.get(BAGFILE_INFORMATION_KEY, data)
+    if isinstance(info.get("custom_data"), dict):
+        custom = untyped.get(BAGFILE_INFORMATION_KEY, untyped).get("custom_data")
+        if not all(isinstance(v, str) for v in custom.values()):
+            raise ValueError("serialized_metadata: custom_data must map names to strings")
+        info["custom_data"] = custom
+    return info
