@@ -193,18 +193,27 @@ class Remap:
         return f"{self.node + ':' if self.node else ''}{self.match}:={self.replacement}"
 
 
-def parse_remaps(rules: Iterable[str | Remap] | Mapping[str, str] | None) -> tuple[Remap, ...]:
-    """Rules from strings, Remap objects or a {from: to} mapping (in order: the first match wins)."""
+def _as_remap(rule: str | Remap | tuple[str, str]) -> Remap:
+    if isinstance(rule, Remap):
+        return rule
+    if isinstance(rule, tuple) and len(rule) == 2 and all(isinstance(x, str) for x in rule):
+        remap = Remap(*rule)  # launch's remappings=[(from, to)]
+        remap.check()
+        return remap
+    return Remap.parse(rule)
+
+
+def parse_remaps(rules: Iterable[str | Remap | tuple[str, str]] | Mapping[str, str] | None) -> tuple[Remap, ...]:
+    """Rules from 'from:=to' strings, (from, to) pairs as launch takes them, Remap objects or a mapping.
+
+    The order is kept: the first matching rule wins.
+    """
     if rules is None:
         return ()
-    if isinstance(rules, Mapping):
-        rules = [Remap(match, replacement) for match, replacement in rules.items()]
-        for rule in rules:
-            rule.check()
-        return tuple(rules)
     if isinstance(rules, str):
         raise ValidationError(f"remap rules: expected a list of rules, got the string {rules!r}")
-    return tuple(r if isinstance(r, Remap) else Remap.parse(r) for r in rules)
+    items = rules.items() if isinstance(rules, Mapping) else rules
+    return tuple(_as_remap(rule) for rule in items)
 
 
 def remaps_from_ros_args(argv: Sequence[str]) -> tuple[Remap, ...]:

@@ -95,6 +95,16 @@ def test_bad_node_names_and_namespaces_are_refused():
             names.expand_topic_name("a", "n", ns)
 
 
+def test_rules_come_as_strings_launch_pairs_or_a_mapping():
+    as_strings = names.parse_remaps(["a:=b", "n:c:=d"])
+    assert names.parse_remaps([("a", "b"), names.Remap("c", "d", "n")]) == as_strings
+    assert names.parse_remaps({"a": "b"}) == as_strings[:1]
+    with pytest.raises(ValidationError, match="remap rule"):
+        names.parse_remaps([("a", "1b")])
+    with pytest.raises(ValidationError, match="a list of rules"):
+        names.parse_remaps("a:=b")
+
+
 def test_ros_args_remaps_skip_other_ros_arguments():
     argv = ["prog", "--ros-args", "-p", "a:=1", "-r", "x:=y", "--remap", "n:__ns:=/q", "--log-level", "warn",
             "--", "-r", "not:=ros"]
