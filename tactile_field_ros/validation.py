@@ -8,6 +8,10 @@ with an error that names the field and the problem, instead of failing deep insi
 
 from __future__ import annotations
 
+import dataclasses
+import math
+import types
+import typing
 from collections.abc import Sequence
 
 import numpy as np
@@ -81,3 +85,56 @@ def check_range(value: np.ndarray, field: str, low: float, high: float) -> None:
         raise ValidationError(
             f"{field}: values must lie in [{low}, {high}], got [{float(value.min()):.6g}, {float(value.max()):.6g}]"
         )
+
+
+def check_field_types(instance: object, prefix: str) -> None:
+    """Refuse dataclass fields whose values do not have their annotated types, naming the field.
+
+    For configs read from files (YAML, JSON): a value of the wrong type there would otherwise
+    surface far away as a TypeError. Understands the annotations configs use: ``int``, ``float``
+    (an int is accepted; NaN and inf are not), ``bool``, ``str``, ``X | None``, ``list[X]``,
+    ``tuple[X, ...]``, ``dict[K, V]`` (YAML gives lists for tuples) and ``Any``.
+    """
+    hints = typing.get_type_hints(type(instance))
+    for f in dataclasses.fields(instance):  # type: ignore[arg-type]
+        value = getattr(instance, f.name)
+        hint = hints.get(f.name, typing.Any)
+        if not _has_type(value, hint):
+            shown = repr(value) if len(repr(value)) <= 80 else repr(value)[:77] + "..."
+            raise ValidationError(f"{prefix} {f.name}: expected {_type_name(hint)}, got {shown}")
+
+
+def _has_type(value: object, hint: object) -> bool:
+    """Whether ``value`` fits the annotation ``hint`` (see :func:`check_field_types`)."""
+    if hint is typing.Any:
+        return True
+    if hint is type(None):
+        return value is None
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin in (typing.Union, types.UnionType):
+        return any(_has_type(value, a) for a in args)
+    if hint is float:
+        return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    if hint is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if origin is list:
+        return isinstance(value, list | tuple) and (not args or all(_has_type(v, args[0]) for v in value))
+    if origin is tuple:
+        if not isinstance(value, list | tuple):
+            return False
+        if len(args) == 2 and args[1] is Ellipsis:
+            return all(_has_type(v, args[0]) for v in value)
+        return not args or (len(value) == len(args) and all(_has_type(v, a) for v, a in zip(value, args)))
+    if origin is dict:
+        return isinstance(value, dict) and (not args or all(
+            _has_type(k, args[0]) and _has_type(v, args[1]) for k, v in value.items()))
+    if isinstance(hint, type):
+        return isinstance(value, hint)
+    return True  # an annotation this checker does not know is not checked
+
+
+def _type_name(hint: object) -> str:
+    if isinstance(hint, type) and typing.get_origin(hint) is None:
+        return {"float": "a finite number", "int": "an integer", "str": "a string", "bool": "a bool"}.get(
+            hint.__name__, hint.__name__)
+    return str(hint).replace("typing.", "")

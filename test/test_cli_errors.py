@@ -388,3 +388,28 @@ def test_a_damaged_dataset_manifest_is_one_line_naming_it(tmp_path, capsys, cont
     line = _check_one_failure(["evaluate", str(dataset), "--out", str(tmp_path / "eval"), "--baseline", "none",
                                "--quiet"], tmp_path, capsys)
     assert re.search(rf"{manifest}: .*{problem}", line), line
+
+
+#: Training configs whose values have the wrong type -> the field the one error line names.
+WRONG_TRAIN_CONFIGS = [
+    ("dataset: [1]", r"dataset: expected a string, got \[1\]"),
+    ("out_dir: 7", "out_dir: expected a string, got 7"),
+    ("lr: abc", "lr: expected a finite number, got 'abc'"),
+    ("max_minutes: .inf", "max_minutes: expected float | None, got inf"),
+    ("betas: [0.9, x]", r"betas: expected tuple\[float, float\]"),
+    ("freeze: [1]", r"freeze: expected list\[str\], got \[1\]"),
+    ("amp: 1", "amp: expected a bool, got 1"),
+    ("lr_multipliers: {encoder: fast}", r"lr_multipliers: expected dict\[str, float\]"),
+]
+
+
+@pytest.mark.parametrize(("line", "problem"), WRONG_TRAIN_CONFIGS)
+def test_a_train_config_value_of_the_wrong_type_is_one_line(tmp_path, capsys, line: str, problem: str) -> None:
+    import re
+
+    config = tmp_path / "train.yaml"
+    values = {"dataset": str(tmp_path / "dataset"), "out_dir": str(tmp_path / "run")}
+    key = line.split(":")[0]
+    config.write_text("".join(f"{k}: {v}\n" for k, v in values.items() if k != key) + line + "\n")
+    out = _check_one_failure(["train", str(config), "--no-progress"], tmp_path, capsys)
+    assert re.search(f"train config {problem}", out), out

@@ -35,6 +35,7 @@ from tactile_field_ros.model.losses import LossWeights, load_lpips, photometric_
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.openlrm import load_openlrm
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros.validation import check_field_types
 
 PAPER_FROZEN = ("encoder", "camera_embedder", "pos_embed", "transformer")  # upsampler + decoder train
 MODES = ("tactile", "photometric_only")
@@ -87,6 +88,7 @@ class TrainConfig:
     replica_checkpoints: bool = False  # every DDP rank also writes out_dir/replica_<rank>.safetensors (checks)
 
     def __post_init__(self) -> None:
+        check_field_types(self, "train config")
         if self.mode not in MODES:
             raise ValidationError(f"train config mode: expected one of {MODES}, got {self.mode!r}")
         for key in ("epochs", "batch_size", "patch_size", "checkpoint_every", "log_every"):
