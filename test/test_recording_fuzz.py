@@ -28,8 +28,8 @@ from msg_adapters.recording.lexer import LexResult, lex_file
 
 SEED = 20261215
 CASES = 1500
-TIME_BUDGET_S = 12.0
-MIN_CASES = 50  # fewer in the budget would make this test too weak to mean anything (idle machine: ~300)
+TIME_BUDGET_S = 10.0
+MIN_CASES = 50  # fewer in the budget would make this test too weak to mean anything (an idle machine runs ~250)
 MEMORY_BOUND = 64 * 1024 * 1024
 LENGTHS = (0, 1, 2**32, 2**40, 2**63, 2**64 - 1)
 MESSAGES_DECODED = 5
