@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +50,21 @@ def save_field(path: str | os.PathLike[str], grid: VoxelGrid, metadata: dict[str
     return path
 
 
+def _field_metadata(path: Path, text: str) -> dict[str, Any]:
+    """The JSON metadata of a field file, checked: a mapping of our format with a frame and a stamp."""
+    meta = json.loads(text)
+    if not isinstance(meta, dict):
+        raise ValidationError(f"{path}: field metadata must be a JSON object, got {type(meta).__name__}")
+    if meta.get("format") != FIELD_FORMAT:
+        raise ValidationError(f"{path}: unknown field format {meta.get('format')!r}, expected {FIELD_FORMAT!r}")
+    if not isinstance(meta.get("frame_id"), str):
+        raise ValidationError(f"{path}: field metadata needs a string 'frame_id', got {meta.get('frame_id')!r}")
+    stamp = meta.get("stamp")
+    if isinstance(stamp, bool) or not isinstance(stamp, int):
+        raise ValidationError(f"{path}: field metadata needs an integer 'stamp' (ns), got {stamp!r}")
+    return meta
+
+
 def load_field(path: str | os.PathLike[str]) -> tuple[VoxelGrid, dict[str, Any]]:
     """Read a field file written by :func:`save_field`, refusing anything else with a clear error."""
     path = Path(path)
@@ -59,13 +75,11 @@ def load_field(path: str | os.PathLike[str]) -> tuple[VoxelGrid, dict[str, Any]]
             missing = {"values", "bounds_min", "bounds_max", "metadata"} - set(data.files)
             if missing:
                 raise ValidationError(f"{path}: not a tactile field file, missing arrays {sorted(missing)}")
-            meta = json.loads(str(data["metadata"]))
+            meta = _field_metadata(path, str(data["metadata"]))
             values, lo, hi = data["values"], data["bounds_min"], data["bounds_max"]
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:  # empty or cut-off files end up here
         if isinstance(exc, ValidationError):
             raise
         raise ValidationError(f"{path}: cannot read field file: {exc}") from exc
-    if meta.get("format") != FIELD_FORMAT:
-        raise ValidationError(f"{path}: unknown field format {meta.get('format')!r}, expected {FIELD_FORMAT!r}")
     grid = VoxelGrid(values, lo, hi, frame_id=meta["frame_id"], stamp=int(meta["stamp"]))
     return grid, meta

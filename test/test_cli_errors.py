@@ -413,3 +413,36 @@ def test_a_train_config_value_of_the_wrong_type_is_one_line(tmp_path, capsys, li
     config.write_text("".join(f"{k}: {v}\n" for k, v in values.items() if k != key) + line + "\n")
     out = _check_one_failure(["train", str(config), "--no-progress"], tmp_path, capsys)
     assert re.search(f"train config {problem}", out), out
+
+
+def _damaged_field(kind: str, path: Path) -> None:
+    """A field file (tactile_field_ros.field_io) damaged in one way."""
+    import json
+
+    from tactile_field_ros.field_io import FIELD_FORMAT, save_field
+    from tactile_field_ros.types import VoxelGrid
+
+    grid = VoxelGrid(np.zeros((4, 4, 4)), np.full(3, -1.0), np.ones(3), frame_id="object", stamp=0)
+    good = save_field(path, grid, {"kind": "plant"}).read_bytes()
+    arrays = {"values": np.zeros((4, 4, 4)), "bounds_min": np.full(3, -1.0), "bounds_max": np.ones(3)}
+    if kind == "empty":
+        path.write_bytes(b"")
+    elif kind == "cut-off":
+        path.write_bytes(good[: len(good) // 2])
+    elif kind == "metadata-list":
+        np.savez(path, metadata=np.array("[1]"), **arrays)
+    elif kind == "no-frame":
+        np.savez(path, metadata=np.array(json.dumps({"format": FIELD_FORMAT, "stamp": 0})), **arrays)
+
+
+@pytest.mark.parametrize(("kind", "problem"), [
+    ("empty", "cannot read field file"), ("cut-off", "cannot read field file"),
+    ("metadata-list", "field metadata must be a JSON object"), ("no-frame", "field metadata needs a string 'frame_id'"),
+])
+def test_a_damaged_field_file_is_one_line_naming_it(tmp_path, capsys, kind: str, problem: str) -> None:
+    gt = tmp_path / "fields" / "plant-0" / "gt.npz"
+    gt.parent.mkdir(parents=True)
+    _damaged_field(kind, gt)
+    line = _check_one_failure(["plan-eval", str(tmp_path / "fields"), "--out", str(tmp_path / "plans"),
+                               "--no-figures"], tmp_path, capsys)
+    assert f"{gt}: {problem}" in line, line
