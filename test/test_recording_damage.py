@@ -188,6 +188,25 @@ def test_a_huge_length_mid_file_keeps_the_chunks_before_it(tmp_path, capsys, len
     assert _indices(McapRecording(tmp_path / "clean.mcap")) == kept
 
 
+def test_salvaging_a_chunk_reads_what_it_can_hold_not_the_rest_of_the_file(tmp_path):
+    path = _write(tmp_path / "long.mcap", n=700, size=60_000, chunk_size=64 * 1024)
+    per_chunk = _chunk_messages(path)
+    offsets = [offset for offset, _ in _chunks(path)]
+    data = bytearray(path.read_bytes()[:-200])  # no footer: no summary to resync through
+    data[offsets[1] + 1:offsets[1] + 9] = struct.pack("<Q", 2**62)
+    data[offsets[1] + 9 + 8 + 8 + 8 + 4 + 4 + 8 - 1] ^= 0x40  # its records length too: the walk ends there
+    path.write_bytes(data)
+    assert len(data) > 40 << 20
+    tracemalloc.start()
+    try:
+        rec = McapRecording(path)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert _indices(rec) == per_chunk[0] + per_chunk[1]  # chunk 0, and chunk 1 salvaged
+    assert peak < 4 << 20, f"peak {peak / 2**20:.0f} MiB for a {len(data) >> 20} MiB file"
+
+
 def test_an_inner_chunk_length_of_2_63_is_a_damaged_chunk(tmp_path):
     path = _write(tmp_path / "inner.mcap", n=60)
     per_chunk = _chunk_messages(path)

@@ -14,14 +14,17 @@ so corrupted payloads are never passed on; a CRC of 0 means "not computed" (MCAP
 from __future__ import annotations
 
 import zlib
+from typing import BinaryIO
 
 from mcap.records import Chunk
 
 from .errors import RecordingError
-from .lexer import CHUNK_FIXED_HEAD, whole_records_length
+from .lexer import CHUNK_FIXED_HEAD, RECORD_HEAD, whole_records_length
 
 _STEP = 1 << 20  # smallest decompression buffer grown to
 _LZ4_MAX_RATIO = 256  # lz4 cannot expand data more than ~255x: a bigger claim is grown to step by step
+_INCOMPRESSIBLE_OVERHEAD = 100  # lz4 / zstd grow incompressible data by well under 1 %
+_FRAME_OVERHEAD = 1 << 16  # frame headers, block headers, checksums
 _ZSTD_FIRST_RATIO = 64  # zstd can (zeros): past 64x the buffer is grown to step by step
 
 
@@ -114,6 +117,25 @@ def _first_ask(limit: int, compressed: int, ratio: int) -> int:
 
 def _next_ask(limit: int, got: int) -> int:
     return max(1, min(max(_STEP, got), limit + 1 - got))  # doubling: few calls, bounded waste
+
+
+def read_cut_chunk(f: BinaryIO, offset: int, size: int) -> bytes:
+    """The body bytes of the cut-off chunk record at ``offset`` worth salvaging, read from ``f``.
+
+    Why not simply the rest of the file: behind a garbled length there may be gigabytes. A
+    chunk's stored records are at most its declared uncompressed size (compression adds a
+    fraction of a percent on incompressible data), so no more than that is read.
+    """
+    start = offset + RECORD_HEAD.size
+    f.seek(start)
+    fixed = f.read(CHUNK_FIXED_HEAD.size)
+    if len(fixed) < CHUNK_FIXED_HEAD.size:
+        return fixed
+    _, _, uncompressed, _, name_length = CHUNK_FIXED_HEAD.unpack(fixed)
+    header = CHUNK_FIXED_HEAD.size + name_length + 8
+    most = header + uncompressed + uncompressed // _INCOMPRESSIBLE_OVERHEAD + _FRAME_OVERHEAD
+    f.seek(start)
+    return f.read(min(most, size - start))
 
 
 def salvage_cut_chunk(body: bytes) -> tuple[Chunk, bytes]:

@@ -27,7 +27,7 @@ from mcap.opcode import Opcode
 from mcap.records import Channel, Chunk, Header, Message, Metadata, Schema
 
 from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, parse_bag_metadata
-from .chunks import chunk_data, salvage_cut_chunk
+from .chunks import chunk_data, read_cut_chunk, salvage_cut_chunk
 from .errors import RecordingError, UnsupportedEncodingError, UnsupportedSchemaError
 from .lexer import RECORD_HEAD, LexResult, file_size, index_chunk, lex_file, message_at, parse_body, read_record_at
 from .schemas import decoder_for
@@ -174,8 +174,7 @@ def _take_what_follows_the_damage(idx: FileIndex, f: BinaryIO) -> None:
 def _take_cut_chunk(idx: FileIndex, f: BinaryIO) -> None:
     offset = idx.lex.cut_offset
     assert offset is not None
-    f.seek(offset + RECORD_HEAD.size)
-    body = f.read()
+    body = read_cut_chunk(f, offset, file_size(f))
     try:
         _, records = salvage_cut_chunk(body)
         inner = list(index_chunk(records))
