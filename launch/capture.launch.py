@@ -12,33 +12,28 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, IncludeLaunchDescription
+from launch.actions import DeclareLaunchArgument
 from launch.conditions import LaunchConfigurationNotEquals
-from launch.launch_description_sources import PythonLaunchDescriptionSource
 from launch.substitutions import LaunchConfiguration
-from launch_ros.actions import Node
 
-PACKAGE = "tactile_field_ros"
+from nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
+
 NODES = ("camera", "gelsight", "mocap_relay", "tactile_fusion")
 
 
 def generate_launch_description() -> LaunchDescription:
-    """Declare the arguments, one Node per capture component, the optional recorder and viewers."""
+    """Declare the arguments, one node per capture component, the optional recorder and the viewers."""
     share = get_package_share_directory(PACKAGE)
     params = LaunchConfiguration("params")
-    record = LaunchConfiguration("record")
-    actions = [
+    recorder = component_node("recorder", [{"path": LaunchConfiguration("record")}],
+                              condition=LaunchConfigurationNotEquals("record", ""))
+    return LaunchDescription([
         DeclareLaunchArgument("params", default_value=os.path.join(share, "params", "capture.yaml"),
                               description="ROS 2 parameter YAML"),
-        DeclareLaunchArgument("record", default_value="", description="MCAP file to record every topic to "
-                                                                      "(empty: no recorder)"),
-        DeclareLaunchArgument("rviz", default_value="false", description="start RViz 2 with the package's config"),
-    ]
-    actions += [Node(package=PACKAGE, executable=name, name=name, parameters=[params], output="screen")
-                for name in NODES]
-    actions.append(Node(package=PACKAGE, executable="recorder", name="recorder", parameters=[{"path": record}],
-                        output="screen", condition=LaunchConfigurationNotEquals("record", "")))
-    actions.append(IncludeLaunchDescription(
-        PythonLaunchDescriptionSource(os.path.join(share, "launch", "viewers.launch.py")),
-        launch_arguments={"rviz": LaunchConfiguration("rviz")}.items()))
-    return LaunchDescription(actions)
+        DeclareLaunchArgument("record", default_value="",
+                              description="MCAP file to record every topic to (empty: no recorder)"),
+        rviz_argument(),
+        *(component_node(name, [params]) for name in NODES),
+        recorder,
+        viewers(share),
+    ])

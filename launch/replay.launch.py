@@ -13,12 +13,10 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchContext, LaunchDescription
-from launch.actions import DeclareLaunchArgument, ExecuteProcess, IncludeLaunchDescription, OpaqueFunction
-from launch.launch_description_sources import PythonLaunchDescriptionSource
+from launch.actions import DeclareLaunchArgument, ExecuteProcess, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
-from launch_ros.actions import Node
 
-PACKAGE = "tactile_field_ros"
+from nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
 
 #: Launch argument -> (node, parameter) it sets when not empty.
 FILE_ARGUMENTS = {
@@ -27,7 +25,7 @@ FILE_ARGUMENTS = {
 }
 
 
-def _nodes(context: LaunchContext) -> list[Node]:
+def _nodes(context: LaunchContext) -> list:
     """The gelsight and tactile_fusion nodes with the parameter file and the file arguments given."""
     params = LaunchConfiguration("params").perform(context)
     overrides: dict[str, dict[str, str]] = {"gelsight": {}, "tactile_fusion": {}}
@@ -35,8 +33,7 @@ def _nodes(context: LaunchContext) -> list[Node]:
         value = LaunchConfiguration(argument).perform(context)
         if value:
             overrides[node][parameter] = os.path.abspath(value)
-    return [Node(package=PACKAGE, executable=name, name=name, parameters=[params, extra], output="screen")
-            for name, extra in overrides.items()]
+    return [component_node(name, [params, extra]) for name, extra in overrides.items()]
 
 
 def generate_launch_description() -> LaunchDescription:
@@ -52,11 +49,9 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument("density", default_value="",
                               description="geometry density grid .npz; empty: the parameter file's density_file"),
         DeclareLaunchArgument("rate", default_value="1.0", description="ros2 bag play rate"),
-        DeclareLaunchArgument("rviz", default_value="false", description="start RViz 2 with the package's config"),
+        rviz_argument(),
         OpaqueFunction(function=_nodes),
         ExecuteProcess(cmd=["ros2", "bag", "play", LaunchConfiguration("bag"), "--rate", LaunchConfiguration("rate")],
                        output="screen"),
-        IncludeLaunchDescription(
-            PythonLaunchDescriptionSource(os.path.join(share, "launch", "viewers.launch.py")),
-            launch_arguments={"rviz": LaunchConfiguration("rviz")}.items()),
+        viewers(share),
     ])

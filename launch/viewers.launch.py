@@ -10,18 +10,18 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
 from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+from nodes.launch_nodes import PACKAGE, rviz_argument
+
 
 def generate_launch_description() -> LaunchDescription:
     """The ``rviz`` argument and an ``rviz2`` node with ``rviz/tactile_field.rviz`` under its condition."""
-    config = os.path.join(get_package_share_directory("tactile_field_ros"), "rviz", "tactile_field.rviz")
-    rviz = LaunchConfiguration("rviz")
+    config = os.path.join(get_package_share_directory(PACKAGE), "rviz", "tactile_field.rviz")
     return LaunchDescription([
-        DeclareLaunchArgument("rviz", default_value="false", description="start RViz 2 with the package's config"),
+        rviz_argument(),
         Node(package="rviz2", executable="rviz2", name="rviz2", arguments=["-d", config], output="screen",
-             condition=IfCondition(rviz)),
+             condition=IfCondition(LaunchConfiguration("rviz"))),
     ])

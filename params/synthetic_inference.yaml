@@ -7,7 +7,7 @@ camera:
     width: 640
     height: 480
     rate_hz: 2.0
-    max_frames: 2
+    max_frames: 0   # a steady stream: under ROS a predictor still loading torch would miss a short one
 field_predictor:
   ros__parameters:
     grid_size: 64
