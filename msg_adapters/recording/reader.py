@@ -31,7 +31,7 @@ from .chunks import chunk_data, read_cut_chunk, salvage_cut_chunk
 from .errors import RecordingError, UnsupportedEncodingError, UnsupportedSchemaError
 from .lexer import RECORD_HEAD, LexResult, file_size, index_chunk, lex_file, message_at, parse_body, read_record_at
 from .schemas import decoder_for
-from .summary_chunks import chunks_after
+from .summary_chunks import chunks_after, read_indexed_chunk
 from .topic_names import root_qualified, root_qualified_set
 
 _log = logging.getLogger(__name__)
@@ -153,20 +153,28 @@ def _take_chunk_records(idx: FileIndex, offset: int, length: int, inner: list) -
 def _take_what_follows_the_damage(idx: FileIndex, f: BinaryIO) -> None:
     """After a walk that stopped early: the chunks the summary indexes behind that point, else a cut-off chunk."""
     stop = idx.lex.cut_offset if idx.lex.cut_offset is not None else idx.lex.end_offset
-    found = chunks_after(f, file_size(f), stop)
+    size = file_size(f)
+    found = chunks_after(f, size, stop)
+    read_whole = set()
     if found is not None:
         for schema in found.schemas:
             idx.schemas.setdefault(schema.id, schema)
         for channel in found.channels:
             idx.channels.setdefault(channel.id, channel)
-        for chunk in found.chunks:
-            _take(idx, Opcode.CHUNK, chunk.chunk, -1, chunk.offset, chunk.length)
         idx.summary_notes = list(found.problems)
-        if found.chunks:
-            idx.summary_notes.append(f"{len(found.chunks)} chunks behind offset {stop} read at the offsets the "
+        for index in found.chunk_indexes:
+            try:
+                chunk = read_indexed_chunk(f, size, index)
+            except RecordingError as exc:
+                idx.summary_notes.append(f"indexed chunk at offset {index.chunk_start_offset} skipped: {exc}")
+                continue
+            _take(idx, Opcode.CHUNK, chunk.chunk, -1, chunk.offset, chunk.length)
+            read_whole.add(chunk.offset)
+        if read_whole:
+            idx.summary_notes.append(f"{len(read_whole)} chunks behind offset {stop} read at the offsets the "
                                      f"summary gives")
-        if any(chunk.offset == stop for chunk in found.chunks):
-            return  # the chunk where the walk stopped was read whole
+    if stop in read_whole:
+        return  # the chunk where the walk stopped was read whole
     if idx.lex.cut_opcode == Opcode.CHUNK:
         _take_cut_chunk(idx, f)
 

@@ -38,16 +38,20 @@ class SummaryChunk:
 
 @dataclass
 class SummaryFindings:
-    """Schemas, channels and chunks the summary leads to (chunks from ``after`` on only)."""
+    """Schemas, channels and the indexes of chunks at offsets from ``after`` on, from the summary."""
 
     schemas: list[Schema]
     channels: list[Channel]
-    chunks: list[SummaryChunk]
+    chunk_indexes: list[ChunkIndex]
     problems: list[str]
 
 
 def chunks_after(f: BinaryIO, size: int, after: int) -> SummaryFindings | None:
-    """The chunks a file's summary indexes at offsets >= ``after``; None when there is no usable summary."""
+    """What a file's summary says about chunks at offsets >= ``after``; None when there is no usable summary.
+
+    The chunks themselves are read one at a time with :func:`read_indexed_chunk`, so a large
+    file behind the damage is never held in memory at once.
+    """
     footer = _footer(f, size)
     if footer is None or not len(MAGIC) <= footer.summary_start <= size - _FOOTER_RECORD - len(MAGIC):
         return None
@@ -69,13 +73,7 @@ def chunks_after(f: BinaryIO, size: int, after: int) -> SummaryFindings | None:
         elif isinstance(record, Channel):
             found.channels.append(record)
         offset += RECORD_HEAD.size + len(body)
-    for index in indexes:
-        if index.chunk_start_offset < after:
-            continue
-        try:
-            found.chunks.append(_chunk_at(f, size, index))
-        except RecordingError as exc:
-            found.problems.append(f"indexed chunk at offset {index.chunk_start_offset} skipped: {exc}")
+    found.chunk_indexes = [index for index in indexes if index.chunk_start_offset >= after]
     return found
 
 
@@ -91,8 +89,11 @@ def _footer(f: BinaryIO, size: int) -> Footer | None:
     return Footer(summary_start=summary_start, summary_offset_start=summary_offset_start, summary_crc=summary_crc)
 
 
-def _chunk_at(f: BinaryIO, size: int, index: ChunkIndex) -> SummaryChunk:
-    """The chunk record at the index's offset, as long as the index says (its own length field may be the damage)."""
+def read_indexed_chunk(f: BinaryIO, size: int, index: ChunkIndex) -> SummaryChunk:
+    """The chunk record at the index's offset, as long as the index says (its own length field may be the damage).
+
+    RecordingError when the index points outside the file or at something else.
+    """
     offset, length = index.chunk_start_offset, index.chunk_length - RECORD_HEAD.size
     if length < 0 or offset + RECORD_HEAD.size + length > size:
         raise RecordingError(f"the chunk index gives {index.chunk_length} bytes at offset {offset}, "
