@@ -10,8 +10,10 @@ Why our own chunk loop on top of the ``mcap`` record classes rather than ``mcap.
     stay well above 200 MB/s (see bench/recording.py);
   * integrity: every chunk carries the CRC of its records and the DataEnd record the CRC
     of the whole data section (MCAP's integrity checks; rosbag2 defaults to none), so a
-    reader can tell a corrupted chunk from a good one. An uncompressed chunk's bytes are
-    hashed once: its CRC is combined into the data-section CRC (``crc.crc32_combine``).
+    reader can tell a corrupted chunk from a good one. Each byte is hashed once (an
+    uncompressed chunk's CRC is combined into the data-section CRC with
+    ``crc.crc32_combine``), on worker threads that run while lz4/zstd compress or while an
+    uncompressed chunk is written (its CRC field is patched in place when they finish).
 """
 
 from __future__ import annotations
