@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import json
 import os
-import zipfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from tactile_field_ros.types import VoxelGrid
-from tactile_field_ros.validation import ValidationError
+from tactile_field_ros.validation import NPZ_READ_ERRORS, ValidationError
 
 FIELD_FORMAT = "tactile_field_ros.field/1"
 
@@ -77,7 +76,7 @@ def load_field(path: str | os.PathLike[str]) -> tuple[VoxelGrid, dict[str, Any]]
                 raise ValidationError(f"{path}: not a tactile field file, missing arrays {sorted(missing)}")
             meta = _field_metadata(path, str(data["metadata"]))
             values, lo, hi = data["values"], data["bounds_min"], data["bounds_max"]
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:  # empty or cut-off files end up here
+    except NPZ_READ_ERRORS as exc:
         if isinstance(exc, ValidationError):
             raise
         raise ValidationError(f"{path}: cannot read field file: {exc}") from exc

@@ -12,6 +12,7 @@ import dataclasses
 import math
 import types
 import typing
+import zipfile
 from collections.abc import Sequence
 
 import numpy as np
@@ -19,6 +20,11 @@ import numpy as np
 
 class ValidationError(ValueError):
     """Data that a core type refuses: the message names the field and what is wrong with it."""
+
+
+#: What ``np.load`` raises for a damaged ``.npz``: an empty file (EOFError), a cut-off or non-zip one
+#: (BadZipFile), pickled or malformed arrays (ValueError), an unreadable one (OSError).
+NPZ_READ_ERRORS: tuple[type[Exception], ...] = (OSError, ValueError, EOFError, zipfile.BadZipFile)
 
 
 def as_array(

@@ -446,3 +446,14 @@ def test_a_damaged_field_file_is_one_line_naming_it(tmp_path, capsys, kind: str,
     line = _check_one_failure(["plan-eval", str(tmp_path / "fields"), "--out", str(tmp_path / "plans"),
                                "--no-figures"], tmp_path, capsys)
     assert f"{gt}: {problem}" in line, line
+
+
+@pytest.mark.parametrize("kind", ["empty", "cut-off"])
+def test_a_damaged_density_grid_is_one_line_naming_it(tmp_path, capsys, recording, kind: str) -> None:
+    density = tmp_path / "density.npz"
+    _damaged_field(kind, density)
+    weights = REPO_ROOT / "tactile_field_ros" / "sensors" / "weights" / "feats_unet_small.safetensors"
+    line = _check_one_failure(["fuse", str(recording), "--out", str(tmp_path / "field.npz"), "--quiet",
+                               "--estimator", "learned", "--weights", str(weights), "--density", str(density)],
+                              tmp_path, capsys)
+    assert f"{density}: cannot read as a density grid .npz" in line, line

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 from scipy.ndimage import map_coordinates
 
-from tactile_field_ros.validation import ValidationError, as_finite_array, check_frame_id
+from tactile_field_ros.validation import NPZ_READ_ERRORS, ValidationError, as_finite_array, check_frame_id
 
 #: sigma(x): (M, 3) metres -> (M,) densities >= 0.
 DensityFn = Callable[[np.ndarray], np.ndarray]
@@ -99,7 +99,7 @@ def load_density_grid(path: str | os.PathLike[str]) -> DensityGrid:
             return DensityGrid(data["density"], data["bounds_min"], data["bounds_max"], frame)
     except ValidationError:
         raise
-    except (OSError, ValueError) as exc:
+    except NPZ_READ_ERRORS as exc:
         raise ValidationError(f"{path}: cannot read as a density grid .npz: {exc}") from exc
 
 
