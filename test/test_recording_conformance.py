@@ -118,3 +118,23 @@ def test_bad_magic_is_a_clear_error(tmp_path):
     p.write_bytes(b"NOTMCAP!" + b"\0" * 32)
     with pytest.raises(RecordingError, match="invalid magic"):
         McapRecording(p)
+
+
+def test_every_crc_of_the_suite_checks_and_a_flipped_byte_fails_it(conformance_root, tmp_path):
+    """Every file of the suite has a data-section CRC (chunked ones chunk CRCs too).
+
+    Our checks agree with all of them, and notice one flipped byte outside any chunk.
+    """
+    cases = _cases()
+    assert len(cases) == 416
+    for case in cases:
+        assert McapRecording(conformance_root / case, log_problems=False).problems() == [], case
+    src = conformance_root / "OneMessage" / "OneMessage-ch-chx-mx-st-sum.mcap"
+    with src.open("rb") as f:
+        (index,) = [r for r in lex_file(f, LexResult()) if r.opcode == Opcode.MESSAGE_INDEX]
+    data = bytearray(src.read_bytes())
+    data[index.offset + 9 + 2 + 4] ^= 0x01  # the message index's first timestamp: parses, but is not what was written
+    flipped = tmp_path / "flipped.mcap"
+    flipped.write_bytes(data)
+    problems = McapRecording(flipped, log_problems=False).problems()
+    assert len(problems) == 1 and "data section CRC mismatch" in problems[0]
