@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from nodes.cli import main
 from nodes.cli._gelsight_io import read_frames, recording_metadata
@@ -54,3 +55,44 @@ def test_train_pressure_tiny(tmp_path, capsys):
     assert est.estimate_array(np.zeros((240, 320, 3), np.uint8)).shape == (24, 32)
     assert "wrote" in capsys.readouterr().out
     assert main(["train-pressure", "--out", str(out), "--objects", "0"]) == 1
+
+
+@pytest.fixture(scope="module")
+def ball_frames():
+    """A real simulated ball-press session of 2 presses (frames and their honest metadata)."""
+    from tactile_field_ros.sensors.calibration_data import BallPressConfig, ball_press_frames, session_metadata
+    from tactile_field_ros.synth.gelsight_sim import GelSightConfig
+
+    cfg, gel = BallPressConfig(presses=2, seed=0), GelSightConfig()
+    frames = ball_press_frames(cfg, gel)
+    return frames, session_metadata(cfg, frames, gel.p_max)
+
+
+def _session_recording(path, ball_frames, **meta_changes):
+    from nodes.capture import record_stream
+    from tactile_field_ros.sensors.calibration_data import calibration_stream
+
+    frames, meta = ball_frames
+    meta = meta_changes.pop("replace") if "replace" in meta_changes else {**meta, **meta_changes}
+    record_stream(calibration_stream(frames), path, {METADATA_KEY: meta})
+    return path
+
+
+@pytest.mark.parametrize(("changes", "options", "problem"), [
+    ({"replace": [1, 2]}, [], "metadata 'gelsight_calibration' must be a JSON object, got list"),
+    ({"ball_radius_m": "abc"}, [], "key 'ball_radius_m': expected a positive number, got 'abc'"),
+    ({"p_max_pa": -5.0}, [], "key 'p_max_pa': expected a positive number, got -5.0"),
+    ({"reference_frames": 2.5}, [], "key 'reference_frames': expected a positive integer, got 2.5"),
+    ({"press_forces_n": [1.0]}, [], "key 'press_forces_n': expected an object of stamp -> force, got list"),
+    ({"press_forces_n": {"12x": 1.0}}, [], "expected integer stamps and finite forces >= 0, got '12x': 1.0"),
+    ({}, ["--ball-radius", "nan"], "--ball-radius: expected a positive number, got nan"),
+    ({}, ["--reference-frames", "0"], "--reference-frames: expected a positive integer, got 0"),
+])
+def test_calibrate_refuses_bad_session_metadata_in_one_line(tmp_path, capsys, ball_frames, changes, options,
+                                                            problem):
+    rec = _session_recording(tmp_path / "session.mcap", ball_frames, **changes)
+    out = tmp_path / "cal.safetensors"
+    assert main(["calibrate-gelsight", str(rec), "--out", str(out), *options]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and problem in err[0] and "Traceback" not in err[0], err
+    assert not out.exists()

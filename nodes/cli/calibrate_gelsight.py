@@ -13,7 +13,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
+
+from tactile_field_ros.validation import ValidationError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -62,6 +65,49 @@ def _write_synthetic(args: argparse.Namespace) -> Path:
     return Path(args.synthetic_ball)
 
 
+def _session(args: argparse.Namespace, path: Path, meta: object) -> tuple[float, float, int, dict[int, float]]:
+    """Ball radius, P_max, reference frames and forces by stamp: from the options, else the recording's metadata.
+
+    The metadata comes from a file, so each value is checked (type, finite, positive), naming where it came from.
+    """
+    from tactile_field_ros.sensors.calibration_data import METADATA_KEY
+
+    if meta is None:
+        meta = {}
+    if not isinstance(meta, dict):
+        raise ValidationError(f"{path}: metadata {METADATA_KEY!r} must be a JSON object, got {type(meta).__name__}")
+
+    def pick(option: str, given: object, key: str, want_int: bool) -> float | int:
+        source = option if given is not None else f"{path}: metadata {METADATA_KEY!r} key {key!r}"
+        value = given if given is not None else meta.get(key)
+        if value is None:
+            raise ValidationError(f"{option}: not in the recording's {METADATA_KEY!r} metadata; give it on the "
+                                  f"command line")
+        if want_int:
+            ok = isinstance(value, int) and not isinstance(value, bool) and value > 0
+        else:
+            ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+        if not ok:
+            raise ValidationError(f"{source}: expected a positive {'integer' if want_int else 'number'}, "
+                                  f"got {value!r}")
+        return value
+
+    radius = float(pick("--ball-radius", args.ball_radius, "ball_radius_m", False))
+    p_max = float(pick("--p-max", args.p_max, "p_max_pa", False))
+    n_ref = int(pick("--reference-frames", args.reference_frames, "reference_frames", True))
+    forces = meta.get("press_forces_n", {})
+    where = f"{path}: metadata {METADATA_KEY!r} key 'press_forces_n'"
+    if not isinstance(forces, dict):
+        raise ValidationError(f"{where}: expected an object of stamp -> force, got {type(forces).__name__}")
+    by_stamp: dict[int, float] = {}
+    for stamp, force in forces.items():
+        if not stamp.isdigit() or isinstance(force, bool) or not isinstance(force, int | float) \
+                or not math.isfinite(force) or force < 0:
+            raise ValidationError(f"{where}: expected integer stamps and finite forces >= 0, got {stamp!r}: {force!r}")
+        by_stamp[int(stamp)] = float(force)
+    return radius, p_max, n_ref, by_stamp
+
+
 def run(args: argparse.Namespace) -> int:
     """Record (optionally), read, fit, save; print the fit report. Exit 0 on success."""
     from nodes.cli._gelsight_io import read_frames, recording_metadata
@@ -81,18 +127,10 @@ def run(args: argparse.Namespace) -> int:
         if Path(args.synthetic_ball).exists() and not args.overwrite:
             raise FileExistsError(f"--synthetic-ball: {args.synthetic_ball} exists (pass --overwrite to replace it)")
     path = _write_synthetic(args) if args.synthetic_ball is not None else Path(args.recording)
-    meta = recording_metadata(path, METADATA_KEY) or {}
-    radius = args.ball_radius if args.ball_radius is not None else meta.get("ball_radius_m")
-    p_max = args.p_max if args.p_max is not None else meta.get("p_max_pa")
-    n_ref = args.reference_frames if args.reference_frames is not None else meta.get("reference_frames")
-    for name, value in (("--ball-radius", radius), ("--p-max", p_max), ("--reference-frames", n_ref)):
-        if value is None:
-            raise ValueError(f"{name}: not in the recording's {METADATA_KEY!r} metadata; give it on the command line")
+    radius, p_max, n_ref, forces_by_stamp = _session(args, path, recording_metadata(path, METADATA_KEY))
     stamps, frames, _ = read_frames(path, args.image_topic)
-    n_ref = int(n_ref)
     if not 0 < n_ref < len(frames):
         raise ValueError(f"--reference-frames: {n_ref} leaves no press frames of the {len(frames)} recorded")
-    forces_by_stamp = {int(k): float(v) for k, v in meta.get("press_forces_n", {}).items()}
     press_idx = [i for i in range(n_ref, len(frames)) if not forces_by_stamp or stamps[i] in forces_by_stamp]
     forces = [forces_by_stamp[stamps[i]] for i in press_idx] if forces_by_stamp else None
     calib = fit_calibration(frames[:n_ref], frames[press_idx], float(radius), float(p_max), forces, args.modulus)
