@@ -132,9 +132,10 @@ class TestRecording(unittest.TestCase):
     """The recorder's MCAP, finished at shutdown, holds the graph's topics for three readers."""
 
     def expected_topics(self) -> set[str]:
-        """One output of each node: the camera image, a mocap pose, the GelSight pressure, fused points."""
+        """Outputs of each node: the camera image, a mocap pose, the GelSight pressure, fused points and field."""
         ports = [CameraNode.outputs()["image"], MocapRelayNode.outputs()["gelsight_pose"],
-                 GelSightNode.outputs()["pressure"], TactileFusionNode.outputs()["points"]]
+                 GelSightNode.outputs()["pressure"], TactileFusionNode.outputs()["points"],
+                 TactileFusionNode.outputs()["field"]]
         return {"/" + port.topic.lstrip("/") for port in ports}
 
     def test_exit_codes(self, proc_info: Any) -> None:
@@ -142,6 +143,7 @@ class TestRecording(unittest.TestCase):
 
     def test_our_reader(self) -> None:
         counts = {t.name: t.count for t in open_recording(RECORDED).topics()}
+        print(f"recorded message counts: {counts}")
         for topic in self.expected_topics():
             self.assertGreater(counts.get(topic, 0), 0, f"{topic} not recorded: {counts}")
 

@@ -17,6 +17,7 @@ import launch_testing
 import launch_testing.asserts
 import numpy as np
 import rclpy
+import yaml
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import IncludeLaunchDescription
@@ -43,6 +44,12 @@ def generate_test_description() -> LaunchDescription:
     return LaunchDescription([replay, launch_testing.actions.ReadyToTest()])
 
 
+def replay_params() -> dict:
+    """The installed params/replay.yaml the launch file reads by default."""
+    share = get_package_share_directory("tactile_field_ros")
+    return yaml.safe_load(Path(share, "params", "replay.yaml").read_text())
+
+
 class TestReplayFusesAField(unittest.TestCase):
     """The fused field arrives on the fusion node's latched field topic."""
 
@@ -62,6 +69,8 @@ class TestReplayFusesAField(unittest.TestCase):
             self.assertTrue(fields, f"no field on {port.topic} within {FIELD_DEADLINE_S} s")
             grid = fields[-1]
             self.assertEqual(grid.frame_id, "object")
+            size = replay_params()["tactile_fusion"]["ros__parameters"]["grid_size"]
+            self.assertEqual(grid.values.shape, (size,) * 3)
             self.assertGreater(float(np.max(grid.values)), 0.05, "the fused field holds no pressure")
             self.assertGreater(int(np.count_nonzero(grid.values)), 0)
         finally:
