@@ -457,3 +457,24 @@ def test_a_damaged_density_grid_is_one_line_naming_it(tmp_path, capsys, recordin
                                "--estimator", "learned", "--weights", str(weights), "--density", str(density)],
                               tmp_path, capsys)
     assert f"{density}: cannot read as a density grid .npz" in line, line
+
+
+@pytest.mark.parametrize("argv", [
+    ["synth", "--objects", "x", "--out", "o"],
+    ["synth"],
+    ["plan-eval", "fields", "--tau", "nan"],
+    ["plan-eval", "fields", "--time-limit", "inf"],
+    ["evaluate", "dataset", "--out", "o", "--taus", "0.1", "nan"],
+    ["train-pressure", "--out", "u.safetensors", "--lr", "nan"],
+    ["calibrate-gelsight", "--synthetic-ball", "b.mcap", "--out", "c.safetensors", "--modulus=-inf"],
+    ["nonesuch"],
+])
+def test_a_command_line_that_does_not_parse_is_one_line_and_exit_2(tmp_path, capsys, argv) -> None:
+    """Plain argparse prints the whole usage block first; here a usage error is one line, naming --help."""
+    with pytest.raises(SystemExit) as exc:
+        cli.main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "error: " in err[0] and "--help)" in err[0], err
+    if any(v.endswith(("nan", "inf")) for v in argv):
+        assert "expected a finite number" in err[0]

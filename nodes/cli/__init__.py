@@ -18,6 +18,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 
+from nodes.cli._args import OneLineParser
 from nodes.cli._errors import (
     EXIT_FAILURE,
     EXIT_INTERNAL_ERROR,
@@ -30,7 +31,7 @@ from nodes.cli._errors import (
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with every discovered subcommand."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="tactile-field",
         description="Neural tactile fields: capture, fusion, prediction, evaluation and planning, with or without ROS.",
         epilog=f"exit status: 0 done; {EXIT_FAILURE} refused or failed (bad input, unreadable or unwritable file, "

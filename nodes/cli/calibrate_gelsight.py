@@ -16,6 +16,7 @@ import json
 import math
 from pathlib import Path
 
+from nodes.cli._args import finite_float
 from tactile_field_ros.validation import ValidationError
 
 
@@ -32,11 +33,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="record a simulated ball-press session to MCAP and calibrate from it")
     p.add_argument("--presses", type=int, default=40, help="presses in the synthetic session (default 40)")
     p.add_argument("--seed", type=int, default=0, help="seed of the synthetic session (default 0)")
-    p.add_argument("--ball-radius", type=float, help="ball radius in metres (default: recording metadata; "
+    p.add_argument("--ball-radius", type=finite_float, help="ball radius in metres (default: recording metadata; "
                                                      "synthetic 0.0025)")
-    p.add_argument("--p-max", type=float, help="P_max in Pa (default: recording metadata)")
+    p.add_argument("--p-max", type=finite_float, help="P_max in Pa (default: recording metadata)")
     p.add_argument("--reference-frames", type=int, help="leading no-contact frames (default: recording metadata)")
-    p.add_argument("--modulus", type=float, help="gel Winkler modulus Pa/m, if the recording has no forces")
+    p.add_argument("--modulus", type=finite_float, help="gel Winkler modulus Pa/m, if the recording has no forces")
     p.add_argument("--image-topic", default="gelsight/image_raw", help="image topic (default gelsight/image_raw)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing synthetic recording")
     p.set_defaults(func=run)

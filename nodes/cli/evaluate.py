@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 
+from nodes.cli._args import finite_float
 from nodes.evaluate import DEFAULT_BASELINE, DEFAULT_OURS, SCENE_SEGMENTATIONS
 
 
@@ -28,8 +29,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="photometric-only checkpoint (default: the shipped one); 'none' to skip it")
     p.add_argument("--views", type=int, default=120, help="input views per held-out object (default 120)")
     p.add_argument("--objects", type=int, default=None, help="only the first N held-out objects")
-    p.add_argument("--taus", type=float, nargs="+", default=None, help="interaction thresholds (default: EVAL_TAUS)")
-    p.add_argument("--occupancy-sigma", type=float, default=None,
+    p.add_argument("--taus", type=finite_float, nargs="+", default=None,
+                   help="interaction thresholds (default: EVAL_TAUS)")
+    p.add_argument("--occupancy-sigma", type=finite_float, default=None,
                    help="density level of the baseline's occupancy (default: chosen on training objects)")
     p.add_argument("--exact", action="store_true", help="exact object-frame queries (about 4x slower)")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")

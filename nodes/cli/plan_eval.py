@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 
+from nodes.cli._args import finite_float
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``plan-eval`` subcommand."""
@@ -19,11 +21,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("fields_dir", help="directory of <object_id>/{gt,ours,photometric_only,gt_occupancy}.npz")
     p.add_argument("--out", default="plan_eval_out", help="output directory (default: %(default)s)")
-    p.add_argument("--tau", type=float, nargs="+", default=[0.09, 0.3], help="interaction thresholds")
+    p.add_argument("--tau", type=finite_float, nargs="+", default=[0.09, 0.3], help="interaction thresholds")
     p.add_argument("--methods", nargs="+", default=["ours", "photometric_only", "gt_occupancy"],
                    help="method file names to evaluate (missing files are skipped)")
     p.add_argument("--trials", type=int, default=20, help="trials per object, method and tau")
-    p.add_argument("--time-limit", type=float, default=1.0, help="planning budget per trial in seconds")
+    p.add_argument("--time-limit", type=finite_float, default=1.0, help="planning budget per trial in seconds")
     p.add_argument("--seed", type=int, default=0, help="seed for start/goal draws and the planner")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG path figures")
     p.set_defaults(func=run)

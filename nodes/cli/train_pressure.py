@@ -15,6 +15,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from nodes.cli._args import finite_float
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``train-pressure`` subcommand."""
@@ -29,8 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--recordings", nargs="*", default=[], help="recordings with image + pressure truth topics")
     p.add_argument("--steps", type=int, default=800, help="optimiser steps (default 800)")
     p.add_argument("--batch-size", type=int, default=16, help="batch size (default 16)")
-    p.add_argument("--lr", type=float, default=3e-3, help="peak learning rate (default 3e-3)")
-    p.add_argument("--max-minutes", type=float, help="stop after this many minutes")
+    p.add_argument("--lr", type=finite_float, default=3e-3, help="peak learning rate (default 3e-3)")
+    p.add_argument("--max-minutes", type=finite_float, help="stop after this many minutes")
     p.add_argument("--channels", type=int, nargs=4, default=[8, 16, 32, 64], help="U-Net widths (default 8 16 32 64)")
     p.add_argument("--input-shrink", type=int, default=4, help="average the 320x240 image over NxN (default 4)")
     p.add_argument("--threads", type=int, help="torch CPU threads")
