@@ -10,6 +10,7 @@ Jazzy's launch_testing pytest plugin aborts pytest 9 (``pytest.ini`` keeps it ou
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -22,10 +23,21 @@ INPUTS_VARIABLE = "TACTILE_LAUNCH_INPUTS"
 
 
 def run_launch_test(name: str, env: dict[str, str], inputs: Path, timeout_s: float) -> Finished:
-    """``launch_test test/launch/<name>`` in ``inputs`` with the install's environment; fails on a non-zero exit."""
+    """``launch_test test/launch/<name>`` in ``inputs`` with the install's environment.
+
+    Fails on a non-zero exit (a failed test), and unless unittest reports every test method of the
+    file as run (a launch that ends before its tests start must not pass).
+    """
     launch_test = shutil.which("launch_test", path=env["PATH"])
     assert launch_test, "the launch_test command is not on the ROS 2 PATH"
     result = run_bounded([launch_test, str(LAUNCH_TESTS / name)], dict(env, **{INPUTS_VARIABLE: str(inputs)}),
                          timeout_s=timeout_s, cwd=inputs)
     assert result.returncode == 0, f"launch_test {name} exited {result.returncode}:\n{result.output[-6000:]}"
+    for method in launch_test_methods(LAUNCH_TESTS / name):
+        assert re.search(rf"^{method} \(", result.output, re.M), f"{name}: {method} never ran:\n{result.output[-6000:]}"
     return result
+
+
+def launch_test_methods(path: Path) -> list[str]:
+    """The ``test_*`` methods a launch test file defines."""
+    return re.findall(r"^    def (test_\w+)\(", path.read_text(), re.M)

@@ -72,8 +72,7 @@ def test_installed_replay_runs_with_its_default_params(ros2_install: dict[str, s
 
 def test_replay_launch_fuses_a_synthetic_capture(ros2_install: dict[str, str], capture_inputs: Path) -> None:
     """replay.launch.py with bag, calibration and density arguments: a fused field on tactile/field."""
-    result = run_launch_test("replay_launch_test.py", ros2_install, capture_inputs, timeout_s=240)
-    assert "TestReplayFusesAField" in result.output or "test_fused_field" in result.output
+    run_launch_test("replay_launch_test.py", ros2_install, capture_inputs, timeout_s=240)
 
 
 @pytest.mark.parametrize(("argument", "parameter"), [("calibration", "calibration_file"),
