@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -212,3 +213,22 @@ def test_run_graph_refuses_a_float_duration(tmp_path) -> None:
     with pytest.raises(ValidationError, match="duration_ns: expected an integer"):
         run_graph(planner, duration_ns=math.inf, progress=False)
     assert run_graph(planner, duration_ns=10**9, progress=False).components[0].name == "planner"
+
+
+def test_the_rclpy_host_refuses_non_finite_parameters_from_a_params_file(ros2, tmp_path) -> None:
+    """Under rclpy the file's .nan and .inf arrive as doubles and double arrays; the same check refuses them."""
+    import sys
+
+    from ros2_support import run_bounded
+
+    repo = Path(__file__).resolve().parents[1]
+    env = {**ros2, "PYTHONPATH": f"{repo}:{ros2.get('PYTHONPATH', '')}"}
+    start = ("import sys; from nodes.rclpy_host import run_component; from nodes.planner import PlannerNode; "
+             "sys.exit(run_component(PlannerNode, ['planner', '--ros-args', '--params-file', sys.argv[1]]))")
+    for line, problem in (("tau: .nan", "parameter 'tau' of PlannerParams: expected a finite number, got nan"),
+                          ("start: [0.0, 0.0, .inf]", "parameter 'start' of PlannerParams: element 2: expected a "
+                                                      "finite number, got inf")):
+        params = tmp_path / "planner.yaml"
+        params.write_text(f"planner:\n  ros__parameters:\n    {line}\n")
+        done = run_bounded([sys.executable, "-c", start, str(params)], env, timeout_s=120)
+        assert done.returncode != 0 and problem in done.output, done.output[-2000:]
