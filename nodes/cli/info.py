@@ -12,7 +12,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "info", help="print duration, start, end, message count and per-topic type/count/format of a recording",
         description="Summarise an MCAP recording (a file, or a directory of split files) like `ros2 bag info`. "
-                    "Cut-off recordings are read up to their last complete chunk and flagged.")
+                    "Damaged recordings are read as far as they are intact and flagged: a cut-off file up to its "
+                    "last complete message, chunks that fail their CRC skipped. See docs/damaged_input.md.")
     p.add_argument("path", help="an .mcap file or a rosbag2 bag directory")
     p.add_argument("-v", "--verbose", action="store_true",
                    help="also print each topic's size contribution (its serialized message bytes and share)")

@@ -11,8 +11,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``recover`` subcommand."""
     p = subparsers.add_parser(
         "recover", help="rewrite a cut-off or corrupt recording as a clean MCAP file",
-        description="Read IN tolerantly (stopping cleanly at a truncated record, skipping corrupt chunks) and "
-                    "write every readable message, schema, channel and metadata record to OUT with a fresh summary.")
+        description="Read IN tolerantly (stopping cleanly at a truncated record, skipping chunks that fail their "
+                    "CRC, keeping the complete messages of a cut-off chunk) and write every readable message, schema, "
+                    "channel and metadata record to OUT with a fresh summary. OUT appears only when complete and is "
+                    "never IN itself (by any name). See docs/damaged_input.md.")
     p.add_argument("src", metavar="IN", help="damaged .mcap file (or bag directory)")
     p.add_argument("dst", metavar="OUT", help="output .mcap file (must not exist unless --force)")
     p.add_argument("--compression", choices=["lz4", "zstd", "none"], default="lz4", help="chunk compression of OUT")
