@@ -478,3 +478,15 @@ def test_a_command_line_that_does_not_parse_is_one_line_and_exit_2(tmp_path, cap
     assert len(err) == 1 and "error: " in err[0] and "--help)" in err[0], err
     if any(v.endswith(("nan", "inf")) for v in argv):
         assert "expected a finite number" in err[0]
+
+
+@pytest.mark.parametrize(("option", "value", "problem"), [
+    ("--grid", "100000", "--grid: 100000 is outside [4, 512]"),
+    ("--grid", "2", "--grid: 2 is outside [4, 512]"),
+    ("--gelsight-frames", "0", "--gelsight-frames: expected an integer in [1, "),
+    ("--seed", "-1", "--seed: must be >= 0"),
+])
+def test_demo_refuses_bad_sizes_before_its_first_stage(tmp_path, capsys, option: str, value: str, problem: str) -> None:
+    out = tmp_path / "demo"
+    line = _check_one_failure(["demo", "--out", str(out), option, value], tmp_path, capsys)
+    assert problem in line and not out.exists(), line

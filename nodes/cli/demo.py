@@ -9,6 +9,7 @@ import dataclasses
 
 from nodes.cli._outputs import check_output_dir
 from nodes.demo import DemoSettings, run_demo
+from tactile_field_ros.validation import ValidationError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -26,9 +27,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _check_options(args: argparse.Namespace) -> None:
+    """Refuse option values the stages would refuse, before the first stage runs (it takes a while)."""
+    from nodes.component import field_problem
+    from nodes.tactile_fusion import FusionParams
+    from tactile_field_ros.synth.capture import MAX_GELSIGHT_FRAMES
+
+    if args.seed < 0:
+        raise ValidationError(f"--seed: must be >= 0, got {args.seed}")
+    if not 0 < args.gelsight_frames <= MAX_GELSIGHT_FRAMES:
+        raise ValidationError(f"--gelsight-frames: expected an integer in [1, {MAX_GELSIGHT_FRAMES}], "
+                              f"got {args.gelsight_frames}")
+    grid_size = next(f for f in dataclasses.fields(FusionParams) if f.name == "grid_size")
+    problem = field_problem(grid_size, args.grid)  # the fusion node's own range for its grid
+    if problem:
+        raise ValidationError(f"--grid: {problem}")
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the demo."""
     check_output_dir(args.out)
+    _check_options(args)
     settings = dataclasses.replace(DemoSettings(), seed=args.seed, gelsight_frames=args.gelsight_frames, grid=args.grid)
     run_demo(args.out, settings)
     return 0
