@@ -490,3 +490,15 @@ def test_demo_refuses_bad_sizes_before_its_first_stage(tmp_path, capsys, option:
     out = tmp_path / "demo"
     line = _check_one_failure(["demo", "--out", str(out), option, value], tmp_path, capsys)
     assert problem in line and not out.exists(), line
+
+
+@pytest.mark.parametrize(("option", "value", "problem"), [
+    ("--grid", "100000", "--grid: 100000 is outside [4, 512]"),
+    ("--image-size", "100000", "--image-size: at most 4096, got 100000"),
+    ("--views", "99999999", "--views: at most 10000, got 99999999"),
+])
+def test_build_dataset_refuses_sizes_it_cannot_allocate(tmp_path, capsys, recording, option: str, value: str,
+                                                        problem: str) -> None:
+    line = _check_one_failure(["build-dataset", str(recording), "--out", str(tmp_path / "dataset"), option, value,
+                               "--quiet"], tmp_path, capsys)
+    assert problem in line, line

@@ -28,6 +28,20 @@ class OneLineParser(argparse.ArgumentParser):
         sys.exit(EXIT_USAGE)
 
 
+def check_grid_option(option: str, value: int) -> None:
+    """Refuse a voxels-per-axis option outside the fusion node's own range (a typo must not cube into terabytes)."""
+    import dataclasses
+
+    from nodes.component import field_problem
+    from nodes.tactile_fusion import FusionParams
+    from tactile_field_ros.validation import ValidationError
+
+    grid_size = next(f for f in dataclasses.fields(FusionParams) if f.name == "grid_size")
+    problem = field_problem(grid_size, value)
+    if problem:
+        raise ValidationError(f"{option}: {problem}")
+
+
 def finite_float(text: str) -> float:
     """An option value that is a finite number: ``float()`` alone takes 'nan' and 'inf', which no option means."""
     try:

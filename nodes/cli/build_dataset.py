@@ -35,11 +35,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Build the dataset and print its manifest summary."""
+    from nodes.cli._args import check_grid_option
     from nodes.cli._outputs import check_output_dir
     from nodes.dataset_builder import BuildParams, build_dataset
     from tactile_field_ros.sensors.calibration import GelSightCalibration
+    from tactile_field_ros.synth.capture import MAX_IMAGE_SIDE, MAX_VIEWS
+    from tactile_field_ros.validation import ValidationError
 
     check_output_dir(args.out)
+    check_grid_option("--grid", args.grid)
+    for option, value, most in (("--image-size", args.image_size, MAX_IMAGE_SIDE), ("--views", args.views, MAX_VIEWS)):
+        if value is not None and value > most:
+            raise ValidationError(f"{option}: at most {most}, got {value}")
     if args.calibration is not None:  # read once up front: a bad file is one error, not one per recording
         GelSightCalibration.load(args.calibration)
     params = BuildParams(calibration=args.calibration, views=args.views, image_size=args.image_size,

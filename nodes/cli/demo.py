@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
+from nodes.cli._args import check_grid_option
 from nodes.cli._outputs import check_output_dir
 from nodes.demo import DemoSettings, run_demo
 from tactile_field_ros.validation import ValidationError
@@ -29,8 +30,6 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _check_options(args: argparse.Namespace) -> None:
     """Refuse option values the stages would refuse, before the first stage runs (it takes a while)."""
-    from nodes.component import field_problem
-    from nodes.tactile_fusion import FusionParams
     from tactile_field_ros.synth.capture import MAX_GELSIGHT_FRAMES
 
     if args.seed < 0:
@@ -38,10 +37,7 @@ def _check_options(args: argparse.Namespace) -> None:
     if not 0 < args.gelsight_frames <= MAX_GELSIGHT_FRAMES:
         raise ValidationError(f"--gelsight-frames: expected an integer in [1, {MAX_GELSIGHT_FRAMES}], "
                               f"got {args.gelsight_frames}")
-    grid_size = next(f for f in dataclasses.fields(FusionParams) if f.name == "grid_size")
-    problem = field_problem(grid_size, args.grid)  # the fusion node's own range for its grid
-    if problem:
-        raise ValidationError(f"--grid: {problem}")
+    check_grid_option("--grid", args.grid)
 
 
 def run(args: argparse.Namespace) -> int:
