@@ -114,7 +114,7 @@ def _mutate(data: bytes, rng: random.Random, fields: list[int]) -> tuple[bytes, 
         return bytes(out[:at]), f"cut at {at}"
     at = rng.choice(fields)
     old = struct.unpack_from("<Q", out, at)[0]
-    value = rng.choice((*LENGTHS, old + 1, max(old - 1, 0), rng.randrange(2**64)))
+    value = rng.choice((*LENGTHS, (old + 1) % 2**64, max(old - 1, 0), rng.randrange(2**64)))
     struct.pack_into("<Q", out, at, value)
     return bytes(out), f"length at {at}: {old} -> {value}"
 
