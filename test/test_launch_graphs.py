@@ -75,21 +75,27 @@ def test_replay_launch_fuses_a_synthetic_capture(ros2_install: dict[str, str], c
     run_launch_test("replay_launch_test.py", ros2_install, capture_inputs, timeout_s=240)
 
 
-@pytest.mark.parametrize(("argument", "parameter"), [("calibration", "calibration_file"),
-                                                      ("density", "density_file")])
+@pytest.mark.parametrize(("argument", "node", "parameter"), [("calibration", "gelsight", "calibration_file"),
+                                                              ("density", "tactile_fusion", "density_file")])
 def test_replay_launch_names_a_missing_file(ros2_install: dict[str, str], capture_inputs: Path, tmp_path: Path,
-                                            argument: str, parameter: str) -> None:
-    """A calibration or density file that does not exist stops its node with one line naming the parameter."""
+                                            argument: str, node: str, parameter: str) -> None:
+    """A calibration or density file that does not exist stops its node at start with one line naming it."""
+    from nodes.rclpy_host import EXIT_REFUSED
+
     missing = tmp_path / f"no_such_{argument}"
+    other = {"gelsight": "tactile_fusion", "tactile_fusion": "gelsight"}[node]
     cmd = ["ros2", "launch", "tactile_field_ros", "replay.launch.py", f"bag:={capture_inputs / 'capture.mcap'}",
            f"calibration:={capture_inputs / CALIBRATION}", f"density:={capture_inputs / DENSITY}",
            f"{argument}:={missing}"]
-    line = f"parameter '{parameter}': file not found: {missing}"
+    line = f"{node}: parameter '{parameter}': file not found: {missing}"
     with RosProcess(cmd, ros2_install, cwd=tmp_path) as proc:
-        found = proc.wait_for_output(line, timeout_s=90)
+        refused = proc.wait_for_output(line, timeout_s=90)
+        other_ready = proc.wait_for_output(f"{other} ready", timeout_s=90)  # not stopped mid-import
         result = proc.stop()
-    assert found, result.output[-6000:]
-    assert "Traceback" not in result.output, result.output[-6000:]
+    assert refused and other_ready, result.output[-6000:]
+    assert re.search(rf"\[{node}-\d+\]: process has died \[pid \d+, exit code {EXIT_REFUSED},", result.output)
+    own = [text for text in result.output.splitlines() if text.startswith(f"[{node}-")]
+    assert not any("Traceback" in text for text in own), "\n".join(own)
 
 
 def test_inference_launch_publishes_a_latched_field_and_a_path(ros2_install: dict[str, str], tmp_path: Path) -> None:
