@@ -5,7 +5,7 @@
 The shared ROS 2 core carries a patch for that plugin; an official Jazzy install does not. This test
 rebuilds the upstream plugin by reversing the core's own patch on a copy of its launch_testing, puts
 that copy first on the path (its ``pytest11`` entry point then loads the upstream hooks), and runs
-pytest with the package's ``pytest.ini``: the session must run, and without the ini's
+pytest with the package's ``pytest.ini``: the tests must run, and without the ini's
 ``-p no:launch_testing`` it must abort as upstream does, so the check can fail.
 """
 
