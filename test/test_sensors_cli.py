@@ -96,3 +96,21 @@ def test_calibrate_refuses_bad_session_metadata_in_one_line(tmp_path, capsys, ba
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and problem in err[0] and "Traceback" not in err[0], err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(("options", "problem"), [
+    (["--input-shrink", "0"], "--input-shrink: must divide both sides of the 320x240 image, got 0"),
+    (["--input-shrink", "7"], "--input-shrink: must divide both sides of the 320x240 image, got 7"),
+    (["--input-shrink", "20"], "--input-shrink 20: the 16x12 input is too small for the U-Net"),
+    (["--steps", "0"], "--steps: must be a positive integer, got 0"),
+    (["--batch-size", "0"], "--batch-size: must be a positive integer, got 0"),
+    (["--threads", "-2"], "--threads: must be a positive integer, got -2"),
+    (["--max-minutes", "-1"], "--max-minutes: must be > 0, got -1.0"),
+    (["--frames-per-object", "0"], "--frames-per-object: expected an integer in [1, "),
+])
+def test_train_pressure_refuses_bad_options_before_simulating(tmp_path, capsys, options, problem):
+    out = tmp_path / "unet.safetensors"
+    assert main(["train-pressure", "--out", str(out), *options]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and problem in err[0], err  # one line: no progress bar ever started
+    assert not list(tmp_path.iterdir())

@@ -39,6 +39,47 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _check_options(args: argparse.Namespace) -> None:
+    """Refuse option values that would fail (or crash) only after the simulation, before it starts."""
+    from tactile_field_ros.synth.capture import MAX_GELSIGHT_FRAMES
+
+    if args.objects < 0 or (args.objects == 0 and not args.recordings):
+        raise ValueError("--objects: need a positive number of simulated objects, or --recordings")
+    if not 0 < args.frames_per_object <= MAX_GELSIGHT_FRAMES:
+        raise ValueError(f"--frames-per-object: expected an integer in [1, {MAX_GELSIGHT_FRAMES}], "
+                         f"got {args.frames_per_object}")
+    for option, value in (("--steps", args.steps), ("--batch-size", args.batch_size), ("--threads", args.threads)):
+        if value is not None and value < 1:
+            raise ValueError(f"{option}: must be a positive integer, got {value}")
+    for option, value in (("--lr", args.lr), ("--max-minutes", args.max_minutes)):
+        if value is not None and not value > 0:
+            raise ValueError(f"{option}: must be > 0, got {value}")
+    _check_network_input(args.input_shrink, tuple(args.channels))
+
+
+def _check_network_input(shrink: int, channels: tuple[int, ...]) -> None:
+    """Refuse an --input-shrink whose blocks do not tile the GelSight image or leave too little for the U-Net.
+
+    The second is probed with one forward pass of an untrained network of the asked widths on a zero
+    image of that size (milliseconds), so the rule stays the network's own.
+    """
+    import torch
+
+    from tactile_field_ros.sensors import gelsight_mini as mini
+    from tactile_field_ros.sensors.unet import FeatsUNet
+
+    width, height = mini.IMAGE_WIDTH, mini.IMAGE_HEIGHT
+    if shrink < 1 or width % shrink or height % shrink:
+        raise ValueError(f"--input-shrink: must divide both sides of the {width}x{height} image, got {shrink}")
+    network = FeatsUNet(channels).eval()
+    try:
+        with torch.no_grad():
+            network(torch.zeros(1, 3, height // shrink, width // shrink))
+    except RuntimeError as exc:
+        raise ValueError(f"--input-shrink {shrink}: the {width // shrink}x{height // shrink} input is too small "
+                         f"for the U-Net ({exc})") from exc
+
+
 def run(args: argparse.Namespace) -> int:
     """Build the pairs, train, save. Exit 0 on success."""
     import numpy as np
@@ -49,8 +90,7 @@ def run(args: argparse.Namespace) -> int:
     from tactile_field_ros.sensors.learned import TrainSettings, config_path, save_model, train_unet
     from tactile_field_ros.sensors.sim_data import PressurePairs, simulated_pairs
 
-    if args.objects < 0 or (args.objects == 0 and not args.recordings):
-        raise ValueError("--objects: need a positive number of simulated objects, or --recordings")
+    _check_options(args)
     check_output_file(args.out)
     check_output_file(config_path(args.out))
     if args.out.suffix != ".safetensors":  # save_model's rule, checked before the training rather than after
