@@ -38,6 +38,7 @@ from tactile_field_ros.fusion import (
     PoseBufferParams,
     build_ground_truth_field,
     load_density_grid,
+    warm_up_kernels,
 )
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.types import PoseSample, TactileCloud, VoxelGrid
@@ -203,6 +204,11 @@ class TactileFusionNode(Component):
             return TactileCloud(self._newest_fused_stamp, self.params.object_frame, np.zeros((0, 3)), np.zeros(0))
         return TactileCloud(self._newest_fused_stamp, self.params.object_frame, np.concatenate(self._points),
                             np.concatenate(self._pressures))
+
+    def on_start(self) -> None:
+        """Compile the field's loops before the first frame when fields are published while streaming."""
+        if self.params.field_every_n_frames and self.sigma is not None:
+            warm_up_kernels()
 
     def compute_field(self) -> GroundTruthField:
         """Eq. 5 on the normalized grid from the cloud fused so far."""

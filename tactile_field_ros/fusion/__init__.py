@@ -10,6 +10,7 @@ from tactile_field_ros.fusion.field import (
     DEFAULT_RADIUS,
     tactile_field,
     tactile_field_on_grid,
+    warm_up_kernels,
 )
 from tactile_field_ros.fusion.grid import (
     UnitCubeTransform,
@@ -45,4 +46,5 @@ __all__ = [
     "tactile_field_on_grid",
     "unit_cube_transform",
     "voxel_centres",
+    "warm_up_kernels",
 ]

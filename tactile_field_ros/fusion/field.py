@@ -297,3 +297,15 @@ def tactile_field_on_grid(
     if hit.any():
         out[tuple(vox[hit].T)] = mean_of_top_values(rows[hit], counts[hit])
     return out
+
+
+def warm_up_kernels() -> None:
+    """Compile (or load from numba's cache) the loops behind :func:`tactile_field_on_grid` now.
+
+    Why: the first field otherwise pays the JIT (about 10 s on a fresh install, 1.5 s from the cache)
+    inside whichever callback computes it; a live node that publishes fields while streaming stalls
+    there and loses the frames that arrive meanwhile. A tiny grid takes the same typed path.
+    """
+    occupied = np.ones((2, 2, 2), bool)
+    points = np.array([[0.0, 0.0, 0.0], [0.5, 0.5, 0.5]])
+    tactile_field_on_grid(points, np.array([0.5, 1.0]), occupied)  # default workers: the threaded path too
