@@ -85,7 +85,7 @@ def _session_recording(path, ball_frames, **meta_changes):
     ({"reference_frames": 2.5}, [], "key 'reference_frames': expected a positive integer, got 2.5"),
     ({"press_forces_n": [1.0]}, [], "key 'press_forces_n': expected an object of stamp -> force, got list"),
     ({"press_forces_n": {"12x": 1.0}}, [], "expected integer stamps and finite forces >= 0, got '12x': 1.0"),
-    ({}, ["--ball-radius", "nan"], "--ball-radius: expected a positive number, got nan"),
+    ({}, ["--ball-radius=-0.004"], "--ball-radius: expected a positive number, got -0.004"),
     ({}, ["--reference-frames", "0"], "--reference-frames: expected a positive integer, got 0"),
 ])
 def test_calibrate_refuses_bad_session_metadata_in_one_line(tmp_path, capsys, ball_frames, changes, options,
