@@ -14,13 +14,13 @@ PACKAGE = "tactile_field_ros"
 
 #: Node executables (``ros2 run tactile_field_ros <name>``) and the command-line tool.
 CONSOLE_SCRIPTS = [
-    "camera = nodes.camera:main",
-    "gelsight = nodes.gelsight:main",
-    "mocap_relay = nodes.mocap_relay:main",
-    "tactile_fusion = nodes.tactile_fusion:main",
-    "field_predictor = nodes.field_predictor:main",
-    "planner = nodes.planner:main",
-    "recorder = nodes.recorder:main",
+    "camera = nodes.executables:camera",
+    "gelsight = nodes.executables:gelsight",
+    "mocap_relay = nodes.executables:mocap_relay",
+    "tactile_fusion = nodes.executables:tactile_fusion",
+    "field_predictor = nodes.executables:field_predictor",
+    "planner = nodes.executables:planner",
+    "recorder = nodes.executables:recorder",
     "tactile-field = nodes.cli:main",
 ]
 
