@@ -502,3 +502,21 @@ def test_build_dataset_refuses_sizes_it_cannot_allocate(tmp_path, capsys, record
     line = _check_one_failure(["build-dataset", str(recording), "--out", str(tmp_path / "dataset"), option, value,
                                "--quiet"], tmp_path, capsys)
     assert problem in line, line
+
+
+@pytest.mark.parametrize(("options", "problem"), [
+    (["--trials", "0"], "--trials: must be a positive integer, got 0"),
+    (["--time-limit", "0"], "--time-limit: 0.0 is outside [0.01, 600.0]"),
+    (["--tau", "0.1", "2"], "--tau: 2.0 is outside [0.0, 1.0]"),
+    (["--seed", "-1"], "--seed: -1 is outside [0, 2147483647]"),
+])
+def test_plan_eval_takes_the_planner_nodes_ranges(tmp_path, capsys, options, problem: str) -> None:
+    from tactile_field_ros.field_io import save_field
+    from tactile_field_ros.types import VoxelGrid
+
+    grid = VoxelGrid(np.zeros((8, 8, 8)), np.full(3, -1.0), np.ones(3), frame_id="object", stamp=0)
+    for method in ("gt", "ours"):
+        save_field(tmp_path / "fields" / "plant-0" / f"{method}.npz", grid, {"kind": "plant"})
+    line = _check_one_failure(["plan-eval", str(tmp_path / "fields"), "--out", str(tmp_path / "plans"),
+                               "--no-figures", *options], tmp_path, capsys)
+    assert problem in line, line

@@ -28,18 +28,27 @@ class OneLineParser(argparse.ArgumentParser):
         sys.exit(EXIT_USAGE)
 
 
-def check_grid_option(option: str, value: int) -> None:
-    """Refuse a voxels-per-axis option outside the fusion node's own range (a typo must not cube into terabytes)."""
+def check_like_parameter(option: str, value: object, params_cls: type, name: str) -> None:
+    """Refuse an option value that the node parameter ``params_cls.name`` would refuse (type, range, finite).
+
+    The option means the same as the parameter, so its limits have one home: the node's declaration.
+    """
     import dataclasses
 
     from nodes.component import field_problem
-    from nodes.tactile_fusion import FusionParams
     from tactile_field_ros.validation import ValidationError
 
-    grid_size = next(f for f in dataclasses.fields(FusionParams) if f.name == "grid_size")
-    problem = field_problem(grid_size, value)
+    spec = next(f for f in dataclasses.fields(params_cls) if f.name == name)
+    problem = field_problem(spec, value)
     if problem:
         raise ValidationError(f"{option}: {problem}")
+
+
+def check_grid_option(option: str, value: int) -> None:
+    """Refuse a voxels-per-axis option outside the fusion node's own range (a typo must not cube into terabytes)."""
+    from nodes.tactile_fusion import FusionParams
+
+    check_like_parameter(option, value, FusionParams, "grid_size")
 
 
 def finite_float(text: str) -> float:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from nodes.cli._args import finite_float
+from nodes.cli._args import check_like_parameter, finite_float
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -31,12 +31,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _check_options(args: argparse.Namespace) -> None:
+    """The planner node's ranges for tau, the time budget and the seed, checked before the first trial."""
+    from nodes.planner import PlannerParams
+
+    for tau in args.tau:
+        check_like_parameter("--tau", tau, PlannerParams, "tau")
+    check_like_parameter("--time-limit", args.time_limit, PlannerParams, "time_limit")
+    check_like_parameter("--seed", args.seed, PlannerParams, "seed")
+    if args.trials < 1:
+        raise ValueError(f"--trials: must be a positive integer, got {args.trials}")
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the trials, print the table; exit 0 when every requested file was read."""
     from nodes.cli._outputs import check_output_dir
     from tactile_field_ros.planning.plan_eval import format_table2, run_plan_eval
 
     check_output_dir(args.out)
+    _check_options(args)
     result = run_plan_eval(
         args.fields_dir, args.out, taus=args.tau, methods=args.methods, n_trials=args.trials, seed=args.seed,
         time_limit=args.time_limit, figures=not args.no_figures,
