@@ -34,7 +34,7 @@ OBJECT_METADATA = "tactile_field_ros"
 
 def recording_metadata(path: str | os.PathLike[str]) -> dict[str, Any]:
     """The capture's own metadata record (JSON values decoded), or {} for foreign recordings."""
-    raw = open_recording(path).metadata().get(OBJECT_METADATA, {})
+    raw = open_recording(path, log_problems=False).metadata().get(OBJECT_METADATA, {})  # the replay logs them
     out: dict[str, Any] = {}
     for key, value in raw.items():
         try:
