@@ -520,3 +520,14 @@ def test_plan_eval_takes_the_planner_nodes_ranges(tmp_path, capsys, options, pro
     line = _check_one_failure(["plan-eval", str(tmp_path / "fields"), "--out", str(tmp_path / "plans"),
                                "--no-figures", *options], tmp_path, capsys)
     assert problem in line, line
+
+
+@pytest.mark.parametrize(("options", "problem"), [
+    (["--taus", "0.1", "2"], "--taus: 2.0 is outside [0.0, 1.0]"),
+    (["--objects", "0"], "--objects: must be a positive integer, got 0"),
+    (["--objects", "-1"], "--objects: must be a positive integer, got -1"),
+])
+def test_evaluate_refuses_bad_options_before_reading_the_dataset(tmp_path, capsys, options, problem: str) -> None:
+    line = _check_one_failure(["evaluate", str(tmp_path / "nowhere"), "--out", str(tmp_path / "eval"), "--quiet",
+                               *options], tmp_path, capsys)
+    assert problem in line, line

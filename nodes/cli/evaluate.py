@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from nodes.cli._args import finite_float
+from nodes.cli._args import check_like_parameter, finite_float
 from nodes.evaluate import DEFAULT_BASELINE, DEFAULT_OURS, SCENE_SEGMENTATIONS
 
 
@@ -46,6 +46,7 @@ def run(args: argparse.Namespace) -> int:
     """Evaluate and print Table I."""
     from nodes.cli._outputs import check_output_dir
     from nodes.evaluate import EvalParams, evaluate
+    from nodes.planner import PlannerParams
     from tactile_field_ros.evaluation.report import EVAL_TAUS
 
     params = EvalParams(baseline=None if args.baseline.lower() == "none" else args.baseline, views=args.views,
@@ -53,6 +54,10 @@ def run(args: argparse.Namespace) -> int:
                         exact=args.exact, workers=args.workers, objects=args.objects,
                         scene_segmentation=args.scene_segmentation)
     check_output_dir(args.out)
+    if args.objects is not None and args.objects < 1:
+        raise ValueError(f"--objects: must be a positive integer, got {args.objects}")
+    for tau in args.taus or ():  # the interaction threshold the planner node takes
+        check_like_parameter("--taus", tau, PlannerParams, "tau")
     report = evaluate(args.checkpoint, args.dataset, args.out, params, progress=not args.quiet)
     print(report["table1"])
     scene = report["scene_inputs"]
