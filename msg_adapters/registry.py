@@ -16,13 +16,14 @@ from dataclasses import dataclass
 from typing import Any
 
 from msg_adapters import typestore
-from msg_adapters.convert import camera_info, field, image, path, pointcloud, pose
+from msg_adapters.convert import camera_info, field, image, markers, path, pointcloud, pose
 from tactile_field_ros.types import (
     CameraIntrinsics,
     ImageFrame,
     PlannedPath,
     PoseSample,
     PressureMap,
+    SuperlevelSet,
     TactileCloud,
     VoxelGrid,
 )
@@ -33,12 +34,21 @@ __all__ = ["Conversion", "conversion", "conversions", "decode", "default_typenam
 
 @dataclass(frozen=True)
 class Conversion:
-    """One core type <-> one ROS type pair. ``from_msg`` may take keyword options (e.g. child_frame_id)."""
+    """One core type <-> one ROS type pair. ``from_msg`` may take keyword options (e.g. child_frame_id).
+
+    ``from_msg`` is None for a one-way pair: a view drawn for people (markers) that no message can be
+    read back from.
+    """
 
     core_type: type
     typename: str
     to_msg: Callable[[Any], Any]
-    from_msg: Callable[..., Any]
+    from_msg: Callable[..., Any] | None
+
+    @property
+    def readable(self) -> bool:
+        """Whether messages of this pair can be read back into the core type."""
+        return self.from_msg is not None
 
 
 _CONVERSIONS: tuple[Conversion, ...] = (
@@ -54,6 +64,7 @@ _CONVERSIONS: tuple[Conversion, ...] = (
                pointcloud.tactile_cloud_from_msg),
     Conversion(VoxelGrid, field.FIELD_TYPE, field.field_to_msg, field.field_from_msg),
     Conversion(PlannedPath, path.PATH_TYPE, path.path_to_msg, path.path_from_msg),
+    Conversion(SuperlevelSet, markers.MARKER_ARRAY_TYPE, lambda s: markers.superlevel_markers(s.grid, s.tau), None),
 )
 
 #: The ROS type each core type is published as unless a port says otherwise (first listed wins).
@@ -111,9 +122,16 @@ def to_msg(core_obj: Any, typename: str | None = None) -> Any:
     return conversion(core_type, name).to_msg(core_obj)
 
 
+def _reader(core_type: type, typename: str) -> Conversion:
+    conv = conversion(core_type, typename)
+    if conv.from_msg is None:
+        raise TypeError(f"{conv.typename} is drawn from {core_type.__name__} for viewers and cannot be read back")
+    return conv
+
+
 def from_msg(msg: Any, typename: str, core_type: type, **options: Any) -> Any:
     """The core object of ``msg`` read as ``typename``; options go to the converter (see Conversion)."""
-    return conversion(core_type, typename).from_msg(msg, **options)
+    return _reader(core_type, typename).from_msg(msg, **options)
 
 
 def encode(core_obj: Any, typename: str | None = None) -> bytes:
@@ -125,5 +143,5 @@ def encode(core_obj: Any, typename: str | None = None) -> bytes:
 
 def decode(data: bytes | bytearray | memoryview, typename: str, core_type: type, **options: Any) -> Any:
     """The core object of CDR bytes of ``typename`` (either endianness)."""
-    conv = conversion(core_type, typename)
+    conv = _reader(core_type, typename)
     return conv.from_msg(typestore.deserialize(data, conv.typename), **options)

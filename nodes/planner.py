@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """planner: RRT* through the space outside {S > tau} of the latest field -> nav_msgs/Path.
 
-Plans again whenever a new field or a new goal arrives. The path is in the field's frame and units
-(metres for fields from tactile_fusion / field_predictor in metric form). With ``mode: cost_aware``
-it minimizes length + lambda * integral of S along the path, refusing S > tau_max.
+Plans again whenever a new field or a new goal arrives, and publishes the set it avoids ({S > tau};
+{S > tau_max} in cost_aware mode) as markers on ``tactile/superlevel`` for RViz and Foxglove. The path
+is in the field's frame and units (metres for fields from tactile_fusion / field_predictor in metric
+form). With ``mode: cost_aware`` it minimizes length + lambda * integral of S along the path, refusing S > tau_max.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 from nodes.component import Component, In, Out, param
 from nodes.rclpy_host import run_component
 from tactile_field_ros.planning import NoPathFoundError, path_to_planned_path, plan_path, plan_path_cost_aware
-from tactile_field_ros.types import PlannedPath, PoseSample, VoxelGrid
+from tactile_field_ros.types import PlannedPath, PoseSample, SuperlevelSet, VoxelGrid
 from tactile_field_ros.validation import ValidationError
 
 
@@ -47,6 +48,7 @@ class PlannerNode(Component):
     field = In("tactile/predicted_field", VoxelGrid, qos="latched")
     goal = In("planner/goal", PoseSample)
     path = Out("planner/path", PlannedPath)
+    superlevel = Out("tactile/superlevel", SuperlevelSet, latched=True)
 
     def __init__(self, params: PlannerParams | None = None, **kwargs) -> None:
         super().__init__(params, **kwargs)
@@ -76,6 +78,7 @@ class PlannerNode(Component):
         if self._field is None:
             return
         p = self.params
+        self.superlevel.publish(SuperlevelSet(self._field, p.tau if p.mode == "threshold" else p.tau_max))
         start = np.asarray(p.start, float)
         budget = {"max_iterations": p.max_iterations} if p.max_iterations else {}
         try:

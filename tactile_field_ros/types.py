@@ -30,6 +30,7 @@ __all__ = [
     "PlannedPath",
     "PoseSample",
     "PressureMap",
+    "SuperlevelSet",
     "TactileCloud",
     "ValidationError",
     "VoxelGrid",
@@ -286,6 +287,35 @@ class VoxelGrid:
         i = idx[inside]
         out[inside] = self.values[i[:, 0], i[:, 1], i[:, 2]]
         return out
+
+
+@dataclass(frozen=True)
+class SuperlevelSet:
+    """{S > tau} of a field, for people to look at (RViz / Foxglove markers), not for planners.
+
+    Why a type of its own: the region a planner treats as contact is what a user wants to see beside
+    the path; it travels as markers, which cannot be read back into a field (subscribe to the field
+    for data), so it keeps the whole grid and the threshold and the adapter draws it.
+    """
+
+    grid: VoxelGrid
+    tau: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.grid, VoxelGrid):
+            raise ValidationError(f"SuperlevelSet.grid: expected a VoxelGrid, got {type(self.grid).__name__}")
+        if isinstance(self.tau, bool) or not isinstance(self.tau, int | float) or not np.isfinite(self.tau):
+            raise ValidationError(f"SuperlevelSet.tau: expected a finite number, got {self.tau!r}")
+
+    @property
+    def stamp(self) -> int:
+        """The field's stamp."""
+        return self.grid.stamp
+
+    @property
+    def frame_id(self) -> str:
+        """The field's frame."""
+        return self.grid.frame_id
 
 
 @dataclass(frozen=True)

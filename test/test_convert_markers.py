@@ -5,10 +5,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
+from msg_adapters import registry
 from msg_adapters import typestore as ts
 from msg_adapters.convert.markers import MARKER_ARRAY_TYPE, superlevel_colors, superlevel_markers
-from tactile_field_ros.types import VoxelGrid
+from tactile_field_ros.types import SuperlevelSet, ValidationError, VoxelGrid
 
 
 def test_cube_list_holds_exactly_the_voxels_above_tau():
@@ -37,3 +39,17 @@ def test_empty_set_only_clears():
 def test_colors_blue_at_tau_red_at_top_and_flat_sets_red():
     np.testing.assert_allclose(superlevel_colors(np.array([0.5, 1.0]), 0.0), [[0.5, 0, 0.5, 1], [1, 0, 0, 1]])
     np.testing.assert_allclose(superlevel_colors(np.array([0.7, 0.7]), 0.5), [[1, 0, 0, 1]] * 2)
+
+
+def test_a_superlevel_set_is_drawn_through_the_registry_and_cannot_be_read_back() -> None:
+    values = np.zeros((6, 6, 6), np.float32)
+    values[2:4, 2:4, 2:4] = 0.7
+    grid = VoxelGrid.unit_cube(values, "object", 42)
+    data = registry.encode(SuperlevelSet(grid, 0.5))
+    msg = ts.deserialize(data, MARKER_ARRAY_TYPE)
+    assert registry.default_typename(SuperlevelSet) == MARKER_ARRAY_TYPE
+    assert len(msg.markers[1].points) == 8 and msg.markers[1].header.frame_id == "object"
+    with pytest.raises(TypeError, match="cannot be read back"):
+        registry.decode(data, MARKER_ARRAY_TYPE, SuperlevelSet)
+    with pytest.raises(ValidationError, match="tau"):
+        SuperlevelSet(grid, float("nan"))

@@ -74,7 +74,10 @@ def _rclpy_cls(typename: str) -> type:
     return cls
 
 
-@pytest.mark.parametrize("conv", registry.conversions(), ids=lambda c: f"{c.core_type.__name__}-{c.typename}")
+READABLE = [c for c in registry.conversions() if c.readable]  # markers are drawn one way: tested below
+
+
+@pytest.mark.parametrize("conv", READABLE, ids=lambda c: f"{c.core_type.__name__}-{c.typename}")
 def test_every_adapter_round_trips_through_rclpy_cdr(conv):
     obj = SAMPLES[conv.core_type]
     if conv.typename == "tf2_msgs/msg/TFMessage":

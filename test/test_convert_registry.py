@@ -56,7 +56,7 @@ def test_encode_decode_every_core_type(key):
 
 def test_every_registered_pair_round_trips():
     by_type = {type(v): v for v in SAMPLES.values()}
-    for conv in registry.conversions():
+    for conv in filter(lambda c: c.readable, registry.conversions()):
         obj = by_type[conv.core_type]
         data = registry.encode(obj, conv.typename)
         back = registry.decode(data, conv.typename, conv.core_type)
