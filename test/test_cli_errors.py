@@ -219,6 +219,14 @@ def test_expected_failures_and_bugs_are_told_apart() -> None:
     for exc in (TypeError("x"), AttributeError("x"), KeyError("x"), RuntimeError("x"), AssertionError("x"),
                 ZeroDivisionError(), IndexError("x")):
         assert not is_expected(exc), exc
+    # a ValueError is a refusal where the package raises it, a bug where a library does (here numpy)
+    from tactile_field_ros.synth.capture import CaptureConfig
+
+    with pytest.raises(ValueError) as ours:
+        CaptureConfig(views=0)
+    with pytest.raises(ValueError) as numpy_bug:
+        np.zeros(3) + np.zeros(4)
+    assert is_expected(ours.value) and not is_expected(numpy_bug.value)
     for device in ("quantum", "cuda:x"):
         with pytest.raises(RuntimeError) as raised:
             torch.zeros(1, device=device)

@@ -12,6 +12,9 @@ A helper module (leading underscore: not a subcommand).
 
 from __future__ import annotations
 
+import importlib.util
+import json
+import os
 import re
 import sys
 import zipfile
@@ -26,10 +29,21 @@ EXIT_INTERNAL_ERROR = 70
 #: Exit status after Ctrl-C (128 + SIGINT), as shells report it.
 EXIT_INTERRUPTED = 130
 
-#: Always expected. ValueError covers the package's ValidationError and RecordingError, json and
-#: unicode decoding; OSError covers missing, unreadable, is-a-directory, permission and disk-full.
+#: Always expected: the package's ValidationError (RecordingError is a ValueError raised by the
+#: package), text and JSON decoding; OSError covers missing, unreadable, is-a-directory, permission
+#: and disk-full.
 _EXPECTED: tuple[type[BaseException], ...] = (
-    ValidationError, ValueError, OSError, MemoryError, EOFError, zipfile.BadZipFile, zlib.error,
+    ValidationError, UnicodeDecodeError, json.JSONDecodeError, OSError, MemoryError, EOFError, zipfile.BadZipFile,
+    zlib.error,
+)
+
+#: Where the package's code lives: a plain ValueError raised there is a refusal of its input; one
+#: raised inside numpy, torch or another library (a shape mismatch, say) is a bug of the caller.
+_PACKAGE_DIRS = tuple(
+    os.path.join(location, "")
+    for name in ("tactile_field_ros", "msg_adapters", "nodes")
+    for spec in (importlib.util.find_spec(name),) if spec is not None
+    for location in spec.submodule_search_locations or ()
 )
 
 #: torch raises a wrong or absent device as a plain RuntimeError/AssertionError; these are its messages.
@@ -66,10 +80,22 @@ def is_expected(exc: BaseException) -> bool:
     """True for a failure of the input, the files or the machine; False for a bug."""
     if isinstance(exc, _EXPECTED + _library_errors()):
         return True
+    if isinstance(exc, ValueError):
+        return _raised_by_the_package(exc)
     if type(exc) is RuntimeError and _SYMLINK_LOOP_MESSAGE.match(str(exc)):
         return True
     return ("torch" in sys.modules and isinstance(exc, RuntimeError | AssertionError)
             and bool(_TORCH_DEVICE_MESSAGE.match(str(exc))))
+
+
+def _raised_by_the_package(exc: BaseException) -> bool:
+    """Whether the innermost frame of ``exc``'s traceback is the package's own code (its ``raise``)."""
+    tb = exc.__traceback__
+    if tb is None:
+        return True  # never raised (built and handed over): nothing says it is a library's
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    return tb.tb_frame.f_code.co_filename.startswith(_PACKAGE_DIRS)
 
 
 def _describe(exc: BaseException) -> str:
