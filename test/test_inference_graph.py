@@ -46,4 +46,4 @@ def test_run_command_library_on_the_parameter_file(repo_root) -> None:
                        overrides={"field_predictor": {"grid_size": 24}, "camera": {"width": 96, "height": 72}})
     names = [c.name for c in result.components]
     assert names == ["camera", "field_predictor", "planner"]
-    assert result.stats.published["/tactile/predicted_field"] == 2  # max_frames: 2 in the file
+    assert result.stats.published["/tactile/predicted_field"] == 2  # 2 Hz for 0.6 s: the frames at 0 and 0.5 s
