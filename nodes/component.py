@@ -282,7 +282,7 @@ def params_from_mapping(params_cls: type, values: Mapping[str, Any] | None) -> A
     if unknown:
         raise ValidationError(f"{cls_name}: unknown parameter(s) {unknown}; known: {sorted(known)}")
     converted = {key: _as_declared(_default_of(known[key]), value) for key, value in values.items()}
-    for key, value in converted.items():
+    for key, value in converted.items():  # before construction: a __post_init__ must not meet a wrong type
         problem = field_problem(known[key], value)
         if problem:
             raise ValidationError(f"parameter {key!r} of {cls_name}: {problem}")

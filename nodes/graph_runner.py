@@ -62,6 +62,7 @@ def run_graph(
         raise ValidationError(f"duration_ns: expected an integer in (0, {MAX_DURATION_NS}] or None, "
                               f"got {duration_ns!r}")
     recordings = list(recordings)
+    _refuse_a_recording_twice(recordings)
     if record is not None:
         _refuse_recording_over_an_input(record, recordings)
     recs = [open_recording(p) for p in recordings]
@@ -81,6 +82,17 @@ def run_graph(
         bar.close()
         host.close()
     return GraphRun(comps, host.stats if stats is None else stats, Path(record) if record else None)
+
+
+def _refuse_a_recording_twice(recordings: list[str | os.PathLike[str]]) -> None:
+    """Refuse the same recording given twice (also as a link): every message would be delivered twice."""
+    seen: list[str | os.PathLike[str]] = []
+    for source in recordings:
+        if os.path.exists(source):
+            twin = next((s for s in seen if os.path.samefile(s, source)), None)
+            if twin is not None:
+                raise ValidationError(f"recording {source}: is {twin} again; give each recording once")
+            seen.append(source)
 
 
 def _refuse_recording_over_an_input(record: str | os.PathLike[str],

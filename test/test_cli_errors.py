@@ -539,3 +539,11 @@ def test_evaluate_refuses_bad_options_before_reading_the_dataset(tmp_path, capsy
     line = _check_one_failure(["evaluate", str(tmp_path / "nowhere"), "--out", str(tmp_path / "eval"), "--quiet",
                                *options], tmp_path, capsys)
     assert problem in line, line
+
+
+def test_a_recording_given_twice_is_refused(tmp_path, capsys, recording, planner_params) -> None:
+    link = tmp_path / "again.mcap"
+    link.symlink_to(recording)
+    for twice in ([str(recording), str(recording)], [str(recording), str(link)]):
+        line = _check_one_failure(["replay", *twice, "--params", str(planner_params), "--quiet"], tmp_path, capsys)
+        assert f"recording {twice[1]}: is {recording} again" in line, line
