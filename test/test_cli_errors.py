@@ -211,10 +211,12 @@ def test_expected_failures_and_bugs_are_told_apart() -> None:
     import torch
     import yaml
 
+    from msg_adapters.recording.errors import RecordingError
+
     for exc in (ValidationError("x"), ValueError("x"), PermissionError(13, "Permission denied", "f"),
                 IsADirectoryError(21, "Is a directory", "d"), OSError(28, "No space left on device"),
                 MemoryError(), EOFError(), yaml.YAMLError("x"), safetensors.SafetensorError("x"),
-                torch.OutOfMemoryError("x")):
+                torch.OutOfMemoryError("x"), RecordingError("x")):
         assert is_expected(exc), exc
     for exc in (TypeError("x"), AttributeError("x"), KeyError("x"), RuntimeError("x"), AssertionError("x"),
                 ZeroDivisionError(), IndexError("x")):

@@ -64,9 +64,10 @@ _SYMLINK_LOOP_MESSAGE = re.compile(r"^Symlink loop from ")
 
 
 def _library_errors() -> tuple[type[BaseException], ...]:
-    """Error classes of heavy libraries, looked up only if something already imported them."""
+    """Error classes of the recording layer and heavy libraries, looked up only if something imported them."""
     found: list[type[BaseException]] = []
-    for module, names in (("yaml", ("YAMLError",)), ("safetensors", ("SafetensorError",)),
+    for module, names in (("msg_adapters.recording.errors", ("RecordingError",)), ("yaml", ("YAMLError",)),
+                          ("safetensors", ("SafetensorError",)),
                           ("torch", ("OutOfMemoryError", "AcceleratorError"))):
         loaded = sys.modules.get(module)
         for name in names:
