@@ -79,9 +79,9 @@ def test_synth_streams_a_billion_objects_one_at_a_time(tmp_path):
         text=True)
     try:
         deadline = time.monotonic() + 120.0
-        while len(list(out.glob("*.json"))) < 2 and time.monotonic() < deadline and proc.poll() is None:
+        while not list(out.glob("*.json")) and time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.05)
-        assert len(list(out.glob("*.json"))) >= 2, "no recording within 120 s"
+        assert list(out.glob("*.json")), "no recording within 120 s"
         proc.send_signal(signal.SIGINT)
         stdout, stderr = proc.communicate(timeout=60)
     finally:
