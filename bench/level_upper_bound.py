@@ -11,8 +11,9 @@ scores, against the fused ground truth and beside the photometric-only occupancy
 * ``base geometry + object level``: the same with one level per object;
 * ``gt geometry + part levels``: the true object voxels with those levels (a perfect geometry reader).
 
-If the first meets the issue's margins the limit is reading levels from the image, not geometry. Needs the
-synthetic objects (the dataset's metadata names design and seed). Prints a table; nothing is trained.
+If the first meets the paper's margins (evaluation.report.PAPER_MARGINS) the limit is reading levels from the
+image, not geometry. Needs the synthetic objects (the dataset's metadata names design and seed).
+Prints a table; nothing is trained.
 Usage: python bench/level_upper_bound.py EVAL_DIR [--dataset data/dataset] [--quantile 90]
 """
 

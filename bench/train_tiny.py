@@ -78,7 +78,7 @@ def main() -> None:
                PAPER["ours"][2] / PAPER["LRM"][2])
     ratio_lines = ["| ratio ours / photometric_only | IoU | Chamfer | F1@0.05 |", "|---|---|---|---|",
                    "| measured | " + " | ".join(f"{r[k]['ratio']:.2f}x" for k in ("iou", "chamfer", "f1")) + " |",
-                   "| margin (issue) | " + " | ".join(r[k]["margin"] for k in ("iou", "chamfer", "f1")) + " |",
+                   "| paper margin | " + " | ".join(r[k]["margin"] for k in ("iou", "chamfer", "f1")) + " |",
                    "| met | " + " | ".join("yes" if r[k]["met"] else "**no**" for k in ("iou", "chamfer", "f1")) + " |",
                    "| paper ours / LRM | " + " | ".join(f"{x:.2f}x" for x in paper_r) + " |"]
     per_tau = ["| tau | " + " | ".join(f"{m} IoU / CD / F1" for m in ("ours", "photometric_only", "gt_occupancy"))

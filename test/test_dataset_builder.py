@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """build-dataset: small synthetic captures -> shards + manifest the trainer's loader reads.
 
-Real parts throughout: captures recorded as MCAP by the synth + recorder, fused by #4's pipeline, loaded
+Real parts throughout: captures recorded as MCAP by the synth + recorder, fused by the fusion pipeline, loaded
 by the model's TactileFieldDataset. Cameras are checked geometrically: the ground-truth object voxels,
 projected with each stored pose and intrinsics, must land on the object's pixels of the stored image.
 """
