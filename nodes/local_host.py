@@ -314,7 +314,6 @@ class LocalHost:
         if self._closed:
             return
         self._closed = True
-        errors: list[str] = []
         for comp in self.components:
             try:
                 comp.on_shutdown()
@@ -322,13 +321,7 @@ class LocalHost:
                 self._handler_failed(comp.name, "<shutdown>", self.now_ns, exc)
         # Messages published during shutdown (e.g. a final field) still reach the sinks.
         self.run()
-        for sink in self._sinks:
-            try:
-                sink.close()
-            except Exception as exc:  # noqa: BLE001
-                errors.append(f"sink {sink!r}: {exc}")
-        if errors:
-            raise RuntimeError("local host shutdown had errors: " + "; ".join(errors))
+        _close_all(self._sinks)
         self._raise_for_errors()
 
     def __enter__(self) -> LocalHost:
@@ -336,6 +329,25 @@ class LocalHost:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _close_all(sinks: Iterable[Sink]) -> None:
+    """Close every sink, then raise the first failure as it was raised.
+
+    Its type is kept so that the caller can tell a full disk (OSError: one line) from a bug in a
+    sink (traceback); a later sink's failure is added to it as a note.
+    """
+    first: Exception | None = None
+    for sink in sinks:
+        try:
+            sink.close()
+        except Exception as exc:  # noqa: BLE001 - the others still flush; the first is re-raised below
+            if first is None:
+                first = exc
+            else:
+                first.add_note(f"closing {type(sink).__name__} also failed: {type(exc).__name__}: {exc}")
+    if first is not None:
+        raise first
 
 
 def _decode_recorded(payload: RawMessage, core_type: type) -> Any:
