@@ -549,3 +549,18 @@ def test_a_recording_given_twice_is_refused(tmp_path, capsys, recording, planner
     for twice in ([str(recording), str(recording)], [str(recording), str(link)]):
         line = _check_one_failure(["replay", *twice, "--params", str(planner_params), "--quiet"], tmp_path, capsys)
         assert f"recording {twice[1]}: is {recording} again" in line, line
+
+
+def _small_address_space() -> None:
+    """1.5 GiB of address space: a 4096x4096 render's arrays no longer fit, as on a small machine."""
+    limit = 1536 * 2**20
+    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+
+def test_running_out_of_memory_is_one_line_and_leaves_no_partial_recording(tmp_path) -> None:
+    out = tmp_path / "synth"
+    proc = _cli_process(["synth", "--out", str(out), "--views", "1", "--gelsight-frames", "1", "--width", "4096",
+                         "--height", "4096", "--no-sheet", "--quiet"], preexec=_small_address_space)
+    line = _assert_one_line_failure(proc, "synth")
+    assert line.startswith("tactile-field synth: error: out of memory: "), line
+    assert not list(out.glob("*")), sorted(p.name for p in out.iterdir())
