@@ -56,6 +56,8 @@ def load_parameter_file(path: str | os.PathLike[str]) -> dict[str, dict[str, Any
         raise ValidationError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from exc
     except yaml.YAMLError as exc:
         raise ValidationError(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from exc
+    except RecursionError:  # the parser recurses once per nesting level
+        raise ValidationError(f"{path}: not valid YAML: nested too deeply to parse") from None
     if not isinstance(data, dict):
         raise ValidationError(f"{path}: expected a mapping of node names, got {type(data).__name__}")
     shared = _node_parameters(path, "/**", data["/**"]) if "/**" in data else {}

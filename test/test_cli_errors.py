@@ -564,3 +564,15 @@ def test_running_out_of_memory_is_one_line_and_leaves_no_partial_recording(tmp_p
     line = _assert_one_line_failure(proc, "synth")
     assert line.startswith("tactile-field synth: error: out of memory: "), line
     assert not list(out.glob("*")), sorted(p.name for p in out.iterdir())
+
+
+@pytest.mark.parametrize(("text", "problem"), [
+    ("", "expected a mapping at the top level"),
+    ("dataset: [1\n", "not valid YAML: while parsing a flow sequence"),
+    ("dataset: " + "[" * 50_000 + "]" * 50_000 + "\n", "nested too deeply to parse"),
+])
+def test_a_train_config_that_does_not_parse_is_one_line_naming_it(tmp_path, capsys, text: str, problem: str) -> None:
+    config = tmp_path / "train.yaml"
+    config.write_text(text)
+    line = _check_one_failure(["train", str(config), "--no-progress"], tmp_path, capsys)
+    assert f"train config {config}: {problem}" in line, line

@@ -101,6 +101,7 @@ MALFORMED_FILES = [
     ("- camera\n", "expected a mapping of node names, got list"),
     ("camera:\n  ros__parameters:\n    width: [unclosed\n", "not valid YAML"),
     ("camera:\n  ros__parameters: {}\n/camera:\n  ros__parameters: {}\n", "node 'camera' is given twice"),
+    ("camera: " + "[" * 50_000 + "]" * 50_000 + "\n", "not valid YAML: nested too deeply to parse"),
 ]
 
 

@@ -122,6 +122,22 @@ class TrainConfig:
         return LossWeights(**data)
 
 
+def _parse_config_file(path: Path) -> Any:
+    """The YAML or JSON value of a config file; any way it fails to parse is one error naming the file."""
+    import yaml
+
+    try:
+        text = path.read_text(encoding="utf-8")
+        return yaml.safe_load(text) if path.suffix in (".yaml", ".yml") else json.loads(text)
+    except UnicodeDecodeError as exc:
+        raise ValidationError(f"train config {path}: not a text file (byte {exc.start} is not UTF-8)") from exc
+    except (yaml.YAMLError, json.JSONDecodeError) as exc:
+        raise ValidationError(f"train config {path}: not valid {path.suffix.lstrip('.').upper() or 'JSON'}: "
+                              f"{' '.join(str(exc).split())}") from exc
+    except RecursionError:  # the parsers recurse once per nesting level
+        raise ValidationError(f"train config {path}: nested too deeply to parse") from None
+
+
 def load_train_config(spec: str | os.PathLike[str] | dict[str, Any]) -> TrainConfig:
     """A TrainConfig from a YAML/JSON file or a dict; relative paths in a file resolve against its folder."""
     base = None
@@ -131,13 +147,7 @@ def load_train_config(spec: str | os.PathLike[str] | dict[str, Any]) -> TrainCon
         path = Path(spec)
         if not path.is_file():
             raise ValidationError(f"train config {path}: no such file")
-        text = path.read_text()
-        if path.suffix in (".yaml", ".yml"):
-            import yaml
-
-            data = yaml.safe_load(text)
-        else:
-            data = json.loads(text)
+        data = _parse_config_file(path)
         base = path.parent
         if not isinstance(data, dict):
             raise ValidationError(f"train config {path}: expected a mapping at the top level")
