@@ -51,7 +51,10 @@ def save_field(path: str | os.PathLike[str], grid: VoxelGrid, metadata: dict[str
 
 def _field_metadata(path: Path, text: str) -> dict[str, Any]:
     """The JSON metadata of a field file, checked: a mapping of our format with a frame and a stamp."""
-    meta = json.loads(text)
+    try:
+        meta = json.loads(text)
+    except RecursionError:  # the parser recurses once per nesting level
+        raise ValidationError(f"{path}: field metadata is nested too deeply to parse") from None
     if not isinstance(meta, dict):
         raise ValidationError(f"{path}: field metadata must be a JSON object, got {type(meta).__name__}")
     if meta.get("format") != FIELD_FORMAT:

@@ -374,6 +374,7 @@ def _manifest(**changes) -> dict:
 DAMAGED_MANIFESTS = [
     (b"\xff\xfe\x00garbage", "not a text file"),
     (b"[1, 2]", "expected a JSON object, got list"),
+    (b"[" * 100_000 + b"]" * 100_000, "not valid JSON: nested too deeply to parse"),
     (_manifest(objects="x"), "'objects' must be a list, got str"),
     (_manifest(objects=[5]), r"objects\[0\] must be an object, got int"),
     (_manifest(objects=[{"id": 1, "split": "test", "shard": "s"}]), r"objects\[0\] needs a string 'id'"),
@@ -441,13 +442,17 @@ def _damaged_field(kind: str, path: Path) -> None:
         path.write_bytes(good[: len(good) // 2])
     elif kind == "metadata-list":
         np.savez(path, metadata=np.array("[1]"), **arrays)
+    elif kind == "metadata-deep":
+        np.savez(path, metadata=np.array("[" * 100_000 + "]" * 100_000), **arrays)
     elif kind == "no-frame":
         np.savez(path, metadata=np.array(json.dumps({"format": FIELD_FORMAT, "stamp": 0})), **arrays)
 
 
 @pytest.mark.parametrize(("kind", "problem"), [
     ("empty", "cannot read field file"), ("cut-off", "cannot read field file"),
-    ("metadata-list", "field metadata must be a JSON object"), ("no-frame", "field metadata needs a string 'frame_id'"),
+    ("metadata-list", "field metadata must be a JSON object"),
+    ("metadata-deep", "field metadata is nested too deeply to parse"),
+    ("no-frame", "field metadata needs a string 'frame_id'"),
 ])
 def test_a_damaged_field_file_is_one_line_naming_it(tmp_path, capsys, kind: str, problem: str) -> None:
     gt = tmp_path / "fields" / "plant-0" / "gt.npz"

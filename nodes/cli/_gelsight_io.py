@@ -28,6 +28,8 @@ def recording_metadata(path: str | os.PathLike[str], key: str) -> dict | None:
         return json.loads(text)
     except json.JSONDecodeError as exc:
         raise ValidationError(f"{path}: metadata {key!r} is not valid JSON: {exc}") from exc
+    except RecursionError:  # the parser recurses once per nesting level
+        raise ValidationError(f"{path}: metadata {key!r} is nested too deeply to parse") from None
 
 
 def read_frames(path: str | os.PathLike[str], image_topic: str,

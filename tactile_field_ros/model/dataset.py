@@ -150,6 +150,8 @@ def read_manifest(root: str | os.PathLike[str]) -> dict[str, Any]:
         raise ValidationError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from exc
     except json.JSONDecodeError as exc:
         raise ValidationError(f"{path}: not valid JSON: {exc}") from exc
+    except RecursionError:  # the parser recurses once per nesting level
+        raise ValidationError(f"{path}: not valid JSON: nested too deeply to parse") from None
     if not isinstance(manifest, dict):
         raise ValidationError(f"{path}: expected a JSON object, got {type(manifest).__name__}")
     if manifest.get("format") != FORMAT:
