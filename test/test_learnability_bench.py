@@ -42,10 +42,11 @@ def test_every_variant_is_a_valid_config_with_its_one_change(bench, tmp_path):
     assert (get_config(combined.model).triplane_high_res, combined.loss_weights().taus, combined.voxel_samples) == (
         64, EVAL_TAUS, 4 * ref.voxel_samples)
     # one change each: everything else equals base
-    for name in ("planes64", "iou_taus_to_0.9", "voxels_x4"):
+    changed = {"planes64": "model", "iou_taus_to_0.9": "loss", "voxels_x4": "voxel_samples", "steps_x2": "epochs"}
+    for name, key in changed.items():
         other = vars(configs[name])
-        assert [k for k in vars(ref) if vars(ref)[k] != other[k]] == [
-            {"planes64": "model", "iou_taus_to_0.9": "loss", "voxels_x4": "voxel_samples"}[name]]
+        assert [k for k in vars(ref) if vars(ref)[k] != other[k]] == [key]
+    assert configs["steps_x2"].epochs == 600
 
 
 def test_regions_partition_the_grid(bench):
