@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -105,6 +106,8 @@ class RosProcess:
                  log_path: Path | None = None) -> None:
         self.cmd = list(cmd)
         # A file, not a pipe: a chatty node can never block on a full pipe while a test waits for it.
+        # One made here is removed by stop() once read; a caller's log_path is the caller's to keep.
+        self._own_log = log_path is None
         if log_path is None:
             fd, name = tempfile.mkstemp(prefix="ros2_proc_", suffix=".log")
             os.close(fd)
@@ -116,7 +119,9 @@ class RosProcess:
         self.result: Finished | None = None
 
     def output_so_far(self) -> str:
-        """What the process printed until now."""
+        """What the process printed until now (all of it once stopped)."""
+        if self.result is not None:
+            return self.result.output
         return self._log_path.read_text(errors="replace")
 
     def wait_for_output(self, text: str, timeout_s: float) -> bool:
@@ -129,6 +134,15 @@ class RosProcess:
                 return text in self.output_so_far()
             time.sleep(0.1)
         return False
+
+    def wait_for_match(self, pattern: str, timeout_s: float) -> re.Match[str] | None:
+        """The first match of the regular expression ``pattern`` in the output within ``timeout_s``, or None."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            found = re.search(pattern, self.output_so_far())
+            if found or self.proc.poll() is not None or time.monotonic() >= deadline:
+                return found or re.search(pattern, self.output_so_far())
+            time.sleep(0.1)
 
     def _signal_group(self, sig: int) -> None:
         try:
@@ -154,6 +168,8 @@ class RosProcess:
         self._signal_group(signal.SIGKILL)  # children that outlived their parent
         self._log.close()
         out = self._log_path.read_text(errors="replace")
+        if self._own_log:
+            self._log_path.unlink(missing_ok=True)
         self.result = Finished(self.proc.returncode, out)
         return self.result
 
