@@ -88,12 +88,16 @@ def test_replay_launch_names_a_missing_file(ros2_install: dict[str, str], captur
            f"calibration:={capture_inputs / CALIBRATION}", f"density:={capture_inputs / DENSITY}",
            f"{argument}:={missing}"]
     line = f"{node}: parameter '{parameter}': file not found: {missing}"
+    died = rf"\[{node}-\d+\]: process has died \[pid \d+, exit code (-?\d+),"
     with RosProcess(cmd, ros2_install, cwd=tmp_path) as proc:
         refused = proc.wait_for_output(line, timeout_s=90)
-        other_ready = proc.wait_for_output(f"{other} ready", timeout_s=90)  # not stopped mid-import
+        # Stopped only once the refused node has exited by itself (a SIGINT while it is still
+        # exiting ends it by the signal) and the other is up (not stopped mid-import).
+        death = proc.wait_for_match(died, timeout_s=90)
+        other_ready = proc.wait_for_output(f"{other} ready", timeout_s=90)
         result = proc.stop()
-    assert refused and other_ready, result.output[-6000:]
-    assert re.search(rf"\[{node}-\d+\]: process has died \[pid \d+, exit code {EXIT_REFUSED},", result.output)
+    assert refused and death and other_ready, result.output[-6000:]
+    assert int(death.group(1)) == EXIT_REFUSED, result.output[-6000:]
     own = [text for text in result.output.splitlines() if text.startswith(f"[{node}-")]
     assert not any("Traceback" in text for text in own), "\n".join(own)
 
