@@ -11,7 +11,9 @@ from __future__ import annotations
 import os
 from typing import Any
 
-PACKAGE = "tactile_field_ros"
+from nodes.share import PACKAGE
+
+__all__ = ["PACKAGE", "SIGTERM_TIMEOUT_S", "component_node", "rviz_argument", "viewers"]
 
 #: Seconds a node may take to exit after SIGINT before launch escalates to SIGTERM (launch's default
 #: is 5). A node first finishes the callback it is in, and a synthetic 640x480 render or a CPU
