@@ -9,6 +9,7 @@ with an error that names the field and the problem, instead of failing deep insi
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import types
 import typing
@@ -91,6 +92,24 @@ def check_range(value: np.ndarray, field: str, low: float, high: float) -> None:
         raise ValidationError(
             f"{field}: values must lie in [{low}, {high}], got [{float(value.min()):.6g}, {float(value.max()):.6g}]"
         )
+
+
+def json_object(text: str, where: str) -> dict:
+    """Parse JSON text that must hold an object; every way it can fail is a ValidationError naming ``where``.
+
+    Text from a file is untrusted: invalid JSON, JSON nested past the parser's recursion limit, or a
+    value that is not an object would otherwise surface as JSONDecodeError, RecursionError or a
+    TypeError far from the file.
+    """
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValidationError(f"{where}: not valid JSON: {exc}") from exc
+    except RecursionError:  # the parser recurses once per nesting level
+        raise ValidationError(f"{where}: not valid JSON: nested too deeply to parse") from None
+    if not isinstance(value, dict):
+        raise ValidationError(f"{where}: expected a JSON object, got {type(value).__name__}")
+    return value
 
 
 def check_field_types(instance: object, prefix: str) -> None:

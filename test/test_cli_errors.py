@@ -581,3 +581,57 @@ def test_a_train_config_that_does_not_parse_is_one_line_naming_it(tmp_path, caps
     config.write_text(text)
     line = _check_one_failure(["train", str(config), "--no-progress"], tmp_path, capsys)
     assert f"train config {config}: {problem}" in line, line
+
+
+@pytest.fixture(scope="module")
+def calibration_file(tmp_path_factory) -> Path:
+    """A real GelSight calibration (a 2-press simulated session), whose metadata the damage cases rewrite."""
+    work = tmp_path_factory.mktemp("calibration")
+    out = work / "cal.safetensors"
+    assert cli.main(["calibrate-gelsight", "--synthetic-ball", str(work / "ball.mcap"), "--presses", "2",
+                     "--out", str(out)]) == 0
+    return out
+
+
+@pytest.mark.parametrize(("settings", "problem"), [
+    (None, "metadata 'settings': not valid JSON"),
+    ("[1]", "metadata 'settings': expected a JSON object, got list"),
+    ("[" * 100_000 + "]" * 100_000, "metadata 'settings': not valid JSON: nested too deeply to parse"),
+    ({"blur_px": "abc"}, "metadata 'settings': 'blur_px' must be a finite number, got 'abc'"),
+])
+def test_a_calibration_with_damaged_settings_is_one_line_naming_it(tmp_path, capsys, recording, calibration_file,
+                                                                   settings, problem: str) -> None:
+    import json
+
+    from safetensors import safe_open
+    from safetensors.numpy import load_file, save_file
+
+    with safe_open(str(calibration_file), framework="numpy") as f:
+        meta = dict(f.metadata())
+    if settings is None:
+        del meta["settings"]
+    elif isinstance(settings, dict):
+        meta["settings"] = json.dumps({**json.loads(meta["settings"]), **settings})
+    else:
+        meta["settings"] = settings
+    damaged = tmp_path / "damaged.safetensors"
+    save_file(load_file(str(calibration_file)), str(damaged), metadata=meta)
+    line = _check_one_failure(["fuse", str(recording), "--out", str(tmp_path / "field.npz"), "--quiet",
+                               "--calibration", str(damaged)], tmp_path, capsys)
+    assert f"GelSight calibration {damaged}: {problem}" in line, line
+
+
+@pytest.mark.parametrize(("config", "problem"), [
+    ("", "not valid JSON"), ("[1]", "expected a JSON object, got list"),
+    ("[" * 100_000 + "]" * 100_000, "not valid JSON: nested too deeply to parse"),
+])
+def test_unet_weights_with_a_damaged_config_are_one_line_naming_it(tmp_path, capsys, recording, config: str,
+                                                                    problem: str) -> None:
+    import shutil
+
+    weights = tmp_path / "unet.safetensors"
+    shutil.copy(REPO_ROOT / "tactile_field_ros" / "sensors" / "weights" / "feats_unet_small.safetensors", weights)
+    (tmp_path / "unet.json").write_text(config)
+    line = _check_one_failure(["fuse", str(recording), "--out", str(tmp_path / "field.npz"), "--quiet",
+                               "--estimator", "learned", "--weights", str(weights)], tmp_path, capsys)
+    assert f"{tmp_path / 'unet.json'}: {problem}" in line, line

@@ -23,6 +23,7 @@ no pickles.
 from __future__ import annotations
 
 import json
+import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -38,6 +39,7 @@ from tactile_field_ros.sensors.height import HeightReconstructor
 from tactile_field_ros.sensors.image_input import check_rgb_array
 from tactile_field_ros.sensors.reference import reference_from_frames
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros.validation import json_object
 
 FORMAT = "tactile_field_ros.gelsight_calibration"
 VERSION = 1
@@ -132,17 +134,33 @@ class GelSightCalibration:
         if meta.get("format") != FORMAT:
             raise ValidationError(f"GelSight calibration {path}: metadata format is {meta.get('format')!r}, "
                                   f"expected {FORMAT!r}")
-        if int(meta.get("version", -1)) != VERSION:
+        if meta.get("version") != str(VERSION):
             raise ValidationError(f"GelSight calibration {path}: version {meta.get('version')}, expected {VERSION}")
         missing = {"reference", "lut_table", "lut_counts"} - set(tensors)
         if missing:
             raise ValidationError(f"GelSight calibration {path}: missing arrays {sorted(missing)}")
-        s = json.loads(meta["settings"])
+        s = _settings(path, meta)
         lut = GradientLUT(tensors["lut_table"], tensors["lut_counts"], float(s["lut_lo"]), float(s["lut_step"]))
         return cls(tensors["reference"], lut, int(s["shrink_factor"]), float(s["blur_px"]),
                    float(s["contact_threshold"]), float(s["height_floor_m"]), float(s["winkler_modulus_pa_per_m"]),
                    float(s["p_max_pa"]), float(s["ball_radius_m"]), float(s.get("keep_depth_m", 4e-5)),
-                   json.loads(meta.get("report", "{}")))
+                   json_object(meta.get("report", "{}"), f"GelSight calibration {path}: metadata 'report'"))
+
+
+#: The numbers a calibration file's 'settings' metadata must hold (keep_depth_m is optional).
+_SETTINGS_KEYS = ("lut_lo", "lut_step", "shrink_factor", "blur_px", "contact_threshold", "height_floor_m",
+                  "winkler_modulus_pa_per_m", "p_max_pa", "ball_radius_m")
+
+
+def _settings(path: Path, meta: dict[str, str]) -> dict:
+    """The 'settings' metadata of a calibration file, checked: a JSON object of finite numbers."""
+    where = f"GelSight calibration {path}: metadata 'settings'"
+    settings = json_object(meta.get("settings", ""), where)
+    for key in (*_SETTINGS_KEYS, *(["keep_depth_m"] if "keep_depth_m" in settings else [])):
+        value = settings.get(key)
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            raise ValidationError(f"{where}: {key!r} must be a finite number, got {value!r}")
+    return settings
 
 
 def fit_calibration(reference_frames: Sequence[np.ndarray], press_frames: Sequence[np.ndarray], ball_radius_m: float,

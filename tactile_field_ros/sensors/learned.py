@@ -26,6 +26,7 @@ from tactile_field_ros.sensors import gelsight_mini as mini
 from tactile_field_ros.sensors.image_input import tactile_rgb
 from tactile_field_ros.sensors.unet import FeatsUNet
 from tactile_field_ros.types import ImageFrame, PressureMap, ValidationError
+from tactile_field_ros.validation import json_object
 
 ARCH = "feats_unet_small"
 
@@ -100,7 +101,8 @@ def load_model(path: str | os.PathLike[str]) -> tuple[FeatsUNet, UNetConfig]:
     cpath = config_path(path)
     if not cpath.is_file():
         raise FileNotFoundError(f"U-Net weights {path}: its config {cpath} is missing")
-    cfg = UNetConfig.from_dict(json.loads(cpath.read_text()), str(cpath))
+    cfg = UNetConfig.from_dict(json_object(cpath.read_text(encoding="utf-8", errors="replace"), str(cpath)),
+                               str(cpath))
     model = FeatsUNet(cfg.channels)
     try:
         state = load_file(str(path), device="cpu")
