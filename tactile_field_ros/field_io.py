@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from tactile_field_ros.types import VoxelGrid
-from tactile_field_ros.validation import NPZ_READ_ERRORS, ValidationError
+from tactile_field_ros.validation import NPZ_READ_ERRORS, ValidationError, json_object
 
 FIELD_FORMAT = "tactile_field_ros.field/1"
 
@@ -51,12 +51,7 @@ def save_field(path: str | os.PathLike[str], grid: VoxelGrid, metadata: dict[str
 
 def _field_metadata(path: Path, text: str) -> dict[str, Any]:
     """The JSON metadata of a field file, checked: a mapping of our format with a frame and a stamp."""
-    try:
-        meta = json.loads(text)
-    except RecursionError:  # the parser recurses once per nesting level
-        raise ValidationError(f"{path}: field metadata is nested too deeply to parse") from None
-    if not isinstance(meta, dict):
-        raise ValidationError(f"{path}: field metadata must be a JSON object, got {type(meta).__name__}")
+    meta = json_object(text, f"{path}: field metadata")
     if meta.get("format") != FIELD_FORMAT:
         raise ValidationError(f"{path}: unknown field format {meta.get('format')!r}, expected {FIELD_FORMAT!r}")
     if not isinstance(meta.get("frame_id"), str):

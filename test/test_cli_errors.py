@@ -450,8 +450,8 @@ def _damaged_field(kind: str, path: Path) -> None:
 
 @pytest.mark.parametrize(("kind", "problem"), [
     ("empty", "cannot read field file"), ("cut-off", "cannot read field file"),
-    ("metadata-list", "field metadata must be a JSON object"),
-    ("metadata-deep", "field metadata is nested too deeply to parse"),
+    ("metadata-list", "field metadata: expected a JSON object, got list"),
+    ("metadata-deep", "field metadata: not valid JSON: nested too deeply to parse"),
     ("no-frame", "field metadata needs a string 'frame_id'"),
 ])
 def test_a_damaged_field_file_is_one_line_naming_it(tmp_path, capsys, kind: str, problem: str) -> None:

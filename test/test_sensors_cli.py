@@ -79,8 +79,9 @@ def _session_recording(path, ball_frames, **meta_changes):
 
 
 @pytest.mark.parametrize(("changes", "options", "problem"), [
-    ({"replace": [1, 2]}, [], "metadata 'gelsight_calibration' must be a JSON object, got list"),
-    ({"replace": "[" * 100_000 + "]" * 100_000}, [], "metadata 'gelsight_calibration' is nested too deeply to parse"),
+    ({"replace": [1, 2]}, [], "metadata 'gelsight_calibration': expected a JSON object, got list"),
+    ({"replace": "[" * 100_000 + "]" * 100_000}, [], "metadata 'gelsight_calibration': not valid JSON: nested too "
+                                                     "deeply to parse"),
     ({"ball_radius_m": "abc"}, [], "key 'ball_radius_m': expected a positive number, got 'abc'"),
     ({"p_max_pa": -5.0}, [], "key 'p_max_pa': expected a positive number, got -5.0"),
     ({"reference_frames": 2.5}, [], "key 'reference_frames': expected a positive integer, got 2.5"),

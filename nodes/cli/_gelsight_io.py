@@ -8,28 +8,23 @@ commands touch recordings, so the core estimators stay free of message types.
 
 from __future__ import annotations
 
-import json
 import os
 
 import numpy as np
 
 from tactile_field_ros.types import ImageFrame, PressureMap, ValidationError
+from tactile_field_ros.validation import json_object
 
 
 def recording_metadata(path: str | os.PathLike[str], key: str) -> dict | None:
-    """The JSON value stored under ``key`` in the recording's ``tactile_field_ros`` metadata (None if absent)."""
+    """The JSON object stored under ``key`` in the recording's ``tactile_field_ros`` metadata (None if absent)."""
     from msg_adapters.recording import open_recording
     from msg_adapters.recording.writer import OBJECT_METADATA_NAME
 
     text = open_recording(path).metadata().get(OBJECT_METADATA_NAME, {}).get(key)
     if text is None:
         return None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValidationError(f"{path}: metadata {key!r} is not valid JSON: {exc}") from exc
-    except RecursionError:  # the parser recurses once per nesting level
-        raise ValidationError(f"{path}: metadata {key!r} is nested too deeply to parse") from None
+    return json_object(text, f"{path}: metadata {key!r}")
 
 
 def read_frames(path: str | os.PathLike[str], image_topic: str,

@@ -66,17 +66,14 @@ def _write_synthetic(args: argparse.Namespace) -> Path:
     return Path(args.synthetic_ball)
 
 
-def _session(args: argparse.Namespace, path: Path, meta: object) -> tuple[float, float, int, dict[int, float]]:
+def _session(args: argparse.Namespace, path: Path, meta: dict | None) -> tuple[float, float, int, dict[int, float]]:
     """Ball radius, P_max, reference frames and forces by stamp: from the options, else the recording's metadata.
 
     The metadata comes from a file, so each value is checked (type, finite, positive), naming where it came from.
     """
     from tactile_field_ros.sensors.calibration_data import METADATA_KEY
 
-    if meta is None:
-        meta = {}
-    if not isinstance(meta, dict):
-        raise ValidationError(f"{path}: metadata {METADATA_KEY!r} must be a JSON object, got {type(meta).__name__}")
+    meta = meta or {}  # recording_metadata gives a JSON object or None
 
     def pick(option: str, given: object, key: str, want_int: bool) -> float | int:
         source = option if given is not None else f"{path}: metadata {METADATA_KEY!r} key {key!r}"

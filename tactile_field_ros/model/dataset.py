@@ -31,6 +31,7 @@ from tactile_field_ros.model.camera import camera_feature, normalize_intrinsics,
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.voxel_sampling import index_to_points, sample_voxels
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros.validation import json_object
 
 FORMAT = "tactile_field_ros.dataset"
 VERSION = 1
@@ -145,15 +146,10 @@ def read_manifest(root: str | os.PathLike[str]) -> dict[str, Any]:
     if not path.is_file():
         raise ValidationError(f"dataset {root}: no manifest.json")
     try:
-        manifest = json.loads(path.read_text(encoding="utf-8"))
+        text = path.read_text(encoding="utf-8")
     except UnicodeDecodeError as exc:
         raise ValidationError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from exc
-    except json.JSONDecodeError as exc:
-        raise ValidationError(f"{path}: not valid JSON: {exc}") from exc
-    except RecursionError:  # the parser recurses once per nesting level
-        raise ValidationError(f"{path}: not valid JSON: nested too deeply to parse") from None
-    if not isinstance(manifest, dict):
-        raise ValidationError(f"{path}: expected a JSON object, got {type(manifest).__name__}")
+    manifest = json_object(text, str(path))
     if manifest.get("format") != FORMAT:
         raise ValidationError(f"{path}: format {manifest.get('format')!r}, expected {FORMAT!r}")
     if manifest.get("version") != VERSION:
