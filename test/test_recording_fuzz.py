@@ -7,7 +7,8 @@ recording (the start of a nav2 turtlebot run) and our recorder's output in every
 damages one file (flipped bytes, a cut, a length field rewritten to 0, off by one, 2^32,
 2^40, 2^63, 2^64-1) and then opens it, lists it as ``info`` does, reads and decodes its
 messages and recovers it. Any other exception type is a bug (a missed check), and so is a
-peak of Python allocations above a fixed bound (a length believed). Bounded in time.
+peak of Python allocations above a fixed bound (a length believed). The same seeded cases run
+every time, whatever the machine's load (a time budget would test fewer, other cases when busy).
 """
 
 from __future__ import annotations
@@ -27,9 +28,7 @@ from msg_adapters.recording import McapRecorder, McapRecording, RecordingError, 
 from msg_adapters.recording.lexer import LexResult, lex_file
 
 SEED = 20261215
-CASES = 1500
-TIME_BUDGET_S = 10.0
-MIN_CASES = 50  # fewer in the budget would make this test too weak to mean anything (an idle machine runs ~250)
+CASES = 200  # about 8 s on an idle machine
 MEMORY_BOUND = 64 * 1024 * 1024
 LENGTHS = (0, 1, 2**32, 2**40, 2**63, 2**64 - 1)
 MESSAGES_DECODED = 5
@@ -151,12 +150,9 @@ def test_mutated_recordings_raise_only_recording_errors_with_bounded_memory(exte
     rng = random.Random(SEED)
     case_path, out_path = tmp_path / "case.mcap", tmp_path / "recovered.mcap"
     start = time.monotonic()
-    done = 0
     tracemalloc.start()
     try:
         for case in range(CASES):
-            if time.monotonic() - start > TIME_BUDGET_S:
-                break
             source, data = corpus[rng.randrange(len(corpus))]
             mutated, what = _mutate(data, rng, fields[source])
             case_path.write_bytes(mutated)
@@ -169,8 +165,6 @@ def test_mutated_recordings_raise_only_recording_errors_with_bounded_memory(exte
                 raise AssertionError(f"case {case} ({source.name}, {what}): {type(exc).__name__}: {exc}") from exc
             peak = tracemalloc.get_traced_memory()[1]
             assert peak < MEMORY_BOUND, f"case {case} ({source.name}, {what}): peak {peak / 2**20:.0f} MiB"
-            done += 1
     finally:
         tracemalloc.stop()
-    print(f"{done} mutated recordings in {time.monotonic() - start:.1f} s")
-    assert done >= MIN_CASES, f"only {done} cases in {TIME_BUDGET_S} s"
+    print(f"{CASES} mutated recordings in {time.monotonic() - start:.1f} s")
