@@ -18,6 +18,8 @@ rclpy_serialization = pytest.importorskip(
     "rclpy.serialization", reason="rclpy not importable: source a ROS 2 Jazzy (scripts/ros2_env.sh) to run these"
 )
 
+from core_equality import assert_same_core  # noqa: E402
+
 from msg_adapters import registry  # noqa: E402
 from msg_adapters import typestore as ts  # noqa: E402
 from msg_adapters.convert import _backend, markers  # noqa: E402
@@ -51,23 +53,6 @@ SAMPLES = {
 _OPTIONS = {"geometry_msgs/msg/PoseStamped": {"child_frame_id": "gelsight"}}
 
 
-def _same(a, b) -> None:
-    if isinstance(a, list):
-        assert len(a) == len(b)
-        for x, y in zip(a, b):
-            _same(x, y)
-        return
-    assert type(a) is type(b)
-    for name in a.__dataclass_fields__:
-        x, y = getattr(a, name), getattr(b, name)
-        if isinstance(x, Pose):
-            assert x.approx_equal(y, atol=1e-12)
-        elif isinstance(x, np.ndarray):
-            np.testing.assert_allclose(x, y, rtol=0, atol=1e-6 if name.startswith("bounds") else 0)
-        else:
-            assert x == y, name
-
-
 def _rclpy_cls(typename: str) -> type:
     cls = ts.rosidl_class(typename)
     assert cls is not None, f"{typename}: no rosidl class in the sourced ROS 2"
@@ -88,8 +73,8 @@ def test_every_adapter_round_trips_through_rclpy_cdr(conv):
     data = rclpy_serialization.serialize_message(msg)
     assert data == ts.serialize(msg, conv.typename), "rclpy's CDR differs from the typestore's"
     options = _OPTIONS.get(conv.typename, {})
-    _same(conv.from_msg(rclpy_serialization.deserialize_message(data, cls), **options), obj)
-    _same(conv.from_msg(ts.deserialize(data, conv.typename), **options), obj)
+    assert_same_core(conv.from_msg(rclpy_serialization.deserialize_message(data, cls), **options), obj)
+    assert_same_core(conv.from_msg(ts.deserialize(data, conv.typename), **options), obj)
     # And the other way: the typestore's rosbags message, serialised by the typestore, read by rclpy.
     store_msg = ts.deserialize(ts.serialize(msg, conv.typename), conv.typename)
     assert rclpy_serialization.serialize_message(

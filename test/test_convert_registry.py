@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from core_equality import assert_same_core
 
 from msg_adapters import registry, typestore
 from tactile_field_ros.geometry import Pose
@@ -32,18 +33,6 @@ SAMPLES = {
 }
 
 
-def _same(a, b) -> None:
-    assert type(a) is type(b)
-    for name in a.__dataclass_fields__:
-        x, y = getattr(a, name), getattr(b, name)
-        if isinstance(x, Pose):
-            assert x.approx_equal(y, atol=1e-12)
-        elif isinstance(x, np.ndarray):
-            np.testing.assert_allclose(x, y, rtol=0, atol=1e-6 if name.startswith("bounds") else 0)
-        else:
-            assert x == y, name
-
-
 @pytest.mark.parametrize("key", sorted(SAMPLES))
 def test_encode_decode_every_core_type(key):
     obj = SAMPLES[key]
@@ -51,7 +40,7 @@ def test_encode_decode_every_core_type(key):
     data = registry.encode(obj)
     assert data == typestore.serialize(registry.to_msg(obj), typename)
     options = {"child_frame_id": "gelsight"} if key == "pose" else {}
-    _same(registry.decode(data, typename, type(obj), **options), obj)
+    assert_same_core(registry.decode(data, typename, type(obj), **options), obj)
 
 
 def test_every_registered_pair_round_trips():
@@ -64,7 +53,7 @@ def test_every_registered_pair_round_trips():
         if conv.typename == "geometry_msgs/msg/PoseStamped":
             assert back.child_frame_id == "body"  # PoseStamped does not carry it
         else:
-            _same(back, obj)
+            assert_same_core(back, obj)
 
 
 def test_lists_of_poses_go_to_tf_and_legacy_names_work():
