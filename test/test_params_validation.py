@@ -185,12 +185,12 @@ def _pressure_recording(tmp_path):
     return path
 
 
-@pytest.mark.parametrize("duration", ["nan", "0", "-1", "1e300", "-inf"])
+@pytest.mark.parametrize("duration", ["nan", "0", "-1", "1e-12", "1e300", "-inf"])
 def test_run_refuses_a_duration_that_is_not_a_span(tmp_path, capsys, duration: str) -> None:
     planner = tmp_path / "planner.yaml"
     planner.write_text("planner:\n  ros__parameters:\n    tau: 0.1\n")
     assert cli.main(["run", str(planner), f"--duration={duration}", "--quiet"]) == 1
-    assert "--duration: must be a number of seconds in (0, " in _one_error_line(capsys)
+    assert "--duration: must be a number of seconds in [1e-09, " in _one_error_line(capsys)
 
 
 def test_run_with_duration_inf_runs_until_the_recordings_end(tmp_path, capsys) -> None:

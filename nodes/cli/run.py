@@ -28,14 +28,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 def duration_ns(seconds: float, recordings: list[str]) -> int | None:
     """``--duration`` in nanoseconds; None (inf) runs until the recordings end, which needs recordings.
 
-    Refused: NaN, zero or less, and finite spans past the int64 nanosecond clock (about 292 years).
+    Refused: NaN, less than the clock's nanosecond, and spans past the int64 nanosecond clock (about 292 years).
     """
     if math.isinf(seconds) and seconds > 0:
         if not recordings:
             raise ValueError("--duration inf runs until the recordings end: give --recording, or a finite duration")
         return None
-    if not seconds > 0 or seconds * 1e9 > MAX_DURATION_NS:
-        raise ValueError(f"--duration: must be a number of seconds in (0, {MAX_DURATION_NS / 1e9:.4g}] "
+    if not seconds * 1e9 >= 1 or seconds * 1e9 > MAX_DURATION_NS:  # also NaN, and less than a nanosecond
+        raise ValueError(f"--duration: must be a number of seconds in [1e-09, {MAX_DURATION_NS / 1e9:.4g}] "
                          f"or inf, got {seconds}")
     return int(seconds * 1e9)
 
