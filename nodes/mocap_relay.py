@@ -25,6 +25,7 @@ import numpy as np
 
 from msg_adapters.convert.stamps import MAX_STAMP_NS
 from nodes.component import Component, Out, param
+from nodes.param_specs import INT64_MAX, INT64_MIN
 from nodes.rclpy_host import run_component
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.sensors.natnet import NAT_FRAMEOFDATA, NatNetError, decode_frame_of_data
@@ -46,8 +47,8 @@ class MocapRelayParams:
     frame_id: str = param("world", "the mocap world frame")
     stamp_source: str = param("receive", "receive: host clock at arrival; natnet: the frame's own timestamp",
                               choices=("receive", "natnet"), live=True)
-    clock_offset_ns: int = param(0, "added to NatNet timestamps (stamp_source: natnet)", low=-(2**63), high=2**63 - 1,
-                                 live=True)  # int64: what a ROS integer parameter holds
+    clock_offset_ns: int = param(0, "added to NatNet timestamps (stamp_source: natnet)", low=INT64_MIN,
+                                 high=INT64_MAX, live=True)  # what a ROS integer parameter holds
     poll_period_s: float = param(0.002, "how often the socket is drained", low=1e-4, high=1.0)
 
 
