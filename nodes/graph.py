@@ -17,6 +17,7 @@ from typing import Any
 import yaml
 
 from nodes.component import Component, params_from_mapping
+from nodes.param_specs import ROS_OWN_PARAMETERS, is_ros_own
 from tactile_field_ros.validation import ValidationError
 
 #: Node name -> "module:Class". Imported lazily so a graph only loads what it runs (torch is heavy).
@@ -87,7 +88,25 @@ def _node_parameters(path: Path, name: str, block: Any) -> dict[str, Any]:
     bad = [k for k in values if not isinstance(k, str)]
     if bad:
         raise ValidationError(f"{path}: node {name!r}: parameter names must be strings, got {bad[0]!r}")
-    return values
+    for key, value in values.items():
+        if isinstance(value, list) and len({type(v) for v in value}) > 1:
+            kinds = sorted({type(v).__name__ for v in value})
+            raise ValidationError(f"{path}: node {name!r}: parameter {key!r}: a list mixing {' and '.join(kinds)} "
+                                  f"(ROS 2 parameter files need one type per list: write 1.0 for 1)")
+    return _without_ros_own(path, name, values)
+
+
+def _without_ros_own(path: Path, name: str, values: dict[str, Any]) -> dict[str, Any]:
+    """The node's own parameters: rclpy's (``use_sim_time`` ...) are checked and left out.
+
+    Why: rclpy declares them on every node, so a file may set them for any node; the local host's
+    clock is the recordings' anyway, so they change nothing there, but a wrong type is refused as
+    rclpy refuses it.
+    """
+    for key in ROS_OWN_PARAMETERS:
+        if key in values and not isinstance(values[key], bool):
+            raise ValidationError(f"{path}: node {name!r}: parameter {key!r}: expected a bool, got {values[key]!r}")
+    return {k: v for k, v in values.items() if not is_ros_own(k)}
 
 
 def build_components(path: str | os.PathLike[str], overrides: dict[str, dict[str, Any]] | None = None,

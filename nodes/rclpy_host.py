@@ -358,9 +358,19 @@ def run_node(name: str, build: Callable[[], Any], argv: Sequence[str] | None = N
         return EXIT_REFUSED
     node = None
     try:
+        # what rclpy itself refuses in the command line or parameter files: a wrong type for one of
+        # its own parameters (use_sim_time: 5), an invalid node name or namespace from a remap
+        from rclpy.exceptions import (
+            InvalidParameterTypeException,
+            InvalidParameterValueException,
+            NameValidationException,
+        )
+
+        refused = (*STARTUP_INPUT_ERRORS, InvalidParameterTypeException, InvalidParameterValueException,
+                   NameValidationException)
         try:
             node = build()
-        except STARTUP_INPUT_ERRORS as exc:
+        except refused as exc:
             print(f"{name}: {_refusal_line(exc)}", file=sys.stderr)
             return EXIT_REFUSED
         executor = SingleThreadedExecutor()

@@ -82,6 +82,7 @@ def test_rclpy_refusing_its_own_parameter_is_a_one_line_refusal(ros2_install: di
 
     done = run_bounded(["ros2", "run", "tactile_field_ros", "planner", "--ros-args", "-p", "use_sim_time:=5"],
                        ros2_install, timeout_s=60)
-    lines = [line for line in done.output.splitlines() if line.strip()]
+    # ros2 run adds its own "[ros2run]: Process exited with failure 2"
+    lines = [line for line in done.output.splitlines() if line.strip() and not line.startswith("[ros2run]")]
     assert done.returncode == 2, done.output
     assert len(lines) == 1 and lines[0].startswith("planner: ") and "use_sim_time" in lines[0], done.output

@@ -88,6 +88,7 @@ def local_outcome(path: Path, node: str) -> str:
 
 
 def rclpy_outcome(context, path: Path, node: str) -> str:
+    from rclpy.exceptions import InvalidParameterTypeException
     from rclpy.impl.implementation_singleton import rclpy_implementation
     from rclpy.node import Node
 
@@ -97,7 +98,8 @@ def rclpy_outcome(context, path: Path, node: str) -> str:
     try:
         ros_node = Node(node, context=context, cli_args=["--ros-args", "--params-file", str(path)],
                         use_global_arguments=False, start_parameter_services=False)
-    except rclpy_implementation.RCLInvalidROSArgsError as exc:  # rcl itself refuses the file
+    except (rclpy_implementation.RCLInvalidROSArgsError,  # rcl itself refuses the file
+            InvalidParameterTypeException) as exc:  # or rclpy one of its own parameters (use_sim_time: 5)
         return f"refuse: {exc}"
     try:
         binding = ParameterBinding(ros_node, cls.Params)
@@ -150,20 +152,22 @@ def test_a_wildcard_block_applies_in_both_hosts(ros_context, tmp_path: Path) -> 
     assert _same_outcome(ros_context, path, "planner")[0].startswith("refuse")
 
 
-@pytest.mark.xfail(strict=True, reason="rclpy declares use_sim_time on every node itself; the local host's "
-                                       "params_from_mapping refuses it as an unknown parameter")
-def test_rclpy_own_parameters(ros_context, tmp_path: Path) -> None:
+@pytest.mark.parametrize(("value", "expected"), [(False, "accept"), (True, "accept"), (5, "refuse")])
+def test_rclpy_own_parameters(ros_context, tmp_path: Path, value: object, expected: str) -> None:
+    # rclpy declares use_sim_time on every node; the local host takes it too (its clock is the recordings')
     path = tmp_path / "params.yaml"
-    path.write_text(yaml.safe_dump({"planner": {"ros__parameters": {"use_sim_time": False}}}))
-    _same_outcome(ros_context, path, "planner")
+    path.write_text(yaml.safe_dump({"planner": {"ros__parameters": {"use_sim_time": value}}}))
+    local, ros = local_outcome(path, "planner"), rclpy_outcome(ros_context, path, "planner")
+    assert local.split(":")[0] == ros.split(":")[0] == expected, (local, ros)
 
 
-@pytest.mark.xfail(strict=True, reason="rcl's YAML parser refuses a list mixing ints and floats ('Sequence "
-                                       "should be of same type'); the local host's YAML loader takes it")
 def test_a_list_mixing_ints_and_floats(ros_context, tmp_path: Path) -> None:
+    # rcl's YAML parser refuses it ('Sequence should be of same type'); so does the local host, in its words
     path = tmp_path / "params.yaml"
     path.write_text("planner:\n  ros__parameters:\n    start: [1, 2.5, 0]\n")
-    _same_outcome(ros_context, path, "planner")
+    local, ros = local_outcome(path, "planner"), rclpy_outcome(ros_context, path, "planner")
+    assert local.startswith("refuse") and ros.startswith("refuse"), (local, ros)
+    assert "'start': a list mixing float and int" in local
 
 
 def test_declared_types_come_from_the_dataclass_not_the_default(ros_context, tmp_path: Path) -> None:
