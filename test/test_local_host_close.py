@@ -94,9 +94,10 @@ def test_a_full_disk_when_the_recording_closes_is_one_line_not_a_bug(tmp_path) -
     assert source.stat().st_size > FILE_LIMIT
     params = tmp_path / "planner.yaml"
     params.write_text("planner:\n  ros__parameters:\n    tau: 0.1\n")
+    out = tmp_path / "out.mcap"
     proc = subprocess.run([sys.executable, "-m", "nodes.cli", "replay", str(source), "--params", str(params),
-                           "--record", str(tmp_path / "out.mcap"), "--quiet"],
+                           "--record", str(out), "--quiet"],
                           capture_output=True, text=True, timeout=120, cwd=REPO_ROOT, preexec_fn=_small_file_limit)
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == EXIT_FAILURE, proc.stderr[-3000:]
-    assert lines == ["tactile-field replay: error: File too large"], proc.stderr[-3000:]
+    assert lines == [f"tactile-field replay: error: {out}: File too large"], proc.stderr[-3000:]

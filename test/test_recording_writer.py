@@ -4,8 +4,10 @@
 
 from __future__ import annotations
 
+import errno
 import shutil
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -140,3 +142,31 @@ def test_auto_compression_compresses_only_when_it_pays(tmp_path):
     assert kinds[:2] == ["", ""]  # the lz4 probe did not pay on noise: stored plainly
     assert kinds[-1] == "lz4" and kinds.count("lz4") > len(kinds) // 2  # re-probed and back on lz4
     assert [m.log_time_ns for m in open_recording(path).messages()] == list(range(400))
+
+
+#: Writes a recording past a 64 KiB file-size limit (EFBIG, as a full disk gives ENOSPC) and prints
+#: what the recorder raised: while writing chunks (chunk_size 1024) or when closing (one big chunk).
+_FULL_DISK_PROBE = """
+import resource, signal, sys
+signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+resource.setrlimit(resource.RLIMIT_FSIZE, (64 * 1024, 64 * 1024))
+from msg_adapters.recording import McapRecorder
+path, chunk_size = sys.argv[1], int(sys.argv[2])
+rec = McapRecorder(path, chunk_size=chunk_size, compression="none")
+rec.add_topic("/data", "std_msgs/msg/String")
+try:
+    for i in range(200):
+        rec.write("/data", i, bytes(4) + bytes(1024))
+    rec.close()
+except OSError as exc:
+    print(type(exc).__name__, exc.errno, exc.filename)
+"""
+
+
+@pytest.mark.parametrize("chunk_size", [1024, 4 * 1024 * 1024])
+def test_a_full_disk_names_the_recording(tmp_path, repo_root, chunk_size):
+    path = tmp_path / "full.mcap"
+    done = subprocess.run([sys.executable, "-c", _FULL_DISK_PROBE, str(path), str(chunk_size)], cwd=repo_root,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["OSError", str(errno.EFBIG), str(path)], done.stdout + done.stderr

@@ -60,6 +60,15 @@ _CHUNK_HEAD = struct.Struct("<BQQQQI")
 _CHUNK_CRC_AT = _CHUNK_HEAD.size - 4  # offset of the CRC field in a chunk record
 
 
+def _with_path(exc: OSError, path: Path) -> OSError:
+    """``exc`` again with the recording's path, which a failed write (a full disk: ENOSPC, EFBIG) lacks.
+
+    Why: the error is then one line naming the file ("out.mcap: No space left on device"), not a
+    bare "No space left on device" from somewhere in a run that writes several files.
+    """
+    return OSError(exc.errno, exc.strerror, str(path))
+
+
 @dataclass
 class _Topic:
     channel_id: int
@@ -276,9 +285,14 @@ class McapRecorder:
         if hashed:
             self._add_to_data_crc(data, crc)
         view = memoryview(data)
-        while view:
-            n = self._file.write(view)
-            view = view[n:]
+        try:
+            while view:
+                n = self._file.write(view)
+                view = view[n:]
+        except OSError as exc:
+            if exc.filename is None:
+                raise _with_path(exc, self.path) from exc
+            raise
         self._offset += len(data)
 
     def _writev(self, pieces: list) -> None:
@@ -290,9 +304,14 @@ class McapRecorder:
         for i in range(0, len(pieces), 512):
             group = pieces[i:i + 512]
             want = sum(len(p) for p in group)
-            done = os.writev(fd, group)
-            if done < want:  # short write (rare on regular files): finish the rest plainly
-                self._file.write(b"".join(bytes(p) for p in group)[done:])
+            try:
+                done = os.writev(fd, group)
+                if done < want:  # short write (rare on regular files): finish the rest plainly
+                    self._file.write(b"".join(bytes(p) for p in group)[done:])
+            except OSError as exc:
+                if exc.filename is None:
+                    raise _with_path(exc, self.path) from exc
+                raise
             self._offset += want
 
     def _add_to_data_crc(self, data: bytes | memoryview, crc: int | None) -> None:
@@ -390,7 +409,12 @@ class McapRecorder:
             return b"", raw_len
         crc = pending()
         head = self._chunk_head(b"", raw_len, crc)
-        os.pwrite(self._file.fileno(), head[_CHUNK_CRC_AT:_CHUNK_CRC_AT + 4], head_at + _CHUNK_CRC_AT)
+        try:
+            os.pwrite(self._file.fileno(), head[_CHUNK_CRC_AT:_CHUNK_CRC_AT + 4], head_at + _CHUNK_CRC_AT)
+        except OSError as exc:
+            if exc.filename is None:
+                raise _with_path(exc, self.path) from exc
+            raise
         self._add_to_data_crc(head, None)
         self._combine_into_data_crc(crc, raw_len)
         return b"", raw_len
