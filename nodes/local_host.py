@@ -310,7 +310,11 @@ class LocalHost:
                                 f"programming error (tracebacks logged): {counts}")
 
     def close(self) -> None:
-        """Shut components down and flush every sink (idempotent)."""
+        """Shut components down and flush every sink (idempotent).
+
+        Raises the first sink's failure as it was raised (a full disk stays an OSError), else
+        ``HandlerErrors`` when handlers failed with programming errors.
+        """
         if self._closed:
             return
         self._closed = True
