@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from safetensors import SafetensorError, safe_open
 from safetensors.numpy import load_file, save_file
 
 from tactile_field_ros.sensors import gelsight_mini as mini
@@ -124,12 +125,10 @@ class GelSightCalibration:
             raise FileNotFoundError(f"GelSight calibration {path}: no such file (build one with "
                                     f"`tactile-field calibrate-gelsight`)")
         try:
-            from safetensors import safe_open
-
             with safe_open(str(path), framework="numpy") as f:
                 meta = f.metadata() or {}
             tensors = load_file(str(path))
-        except Exception as exc:  # safetensors raises its own error types
+        except SafetensorError as exc:  # a damaged file; anything else (a bug, an OSError) is not hidden
             raise ValidationError(f"GelSight calibration {path}: not a valid safetensors file: {exc}") from exc
         if meta.get("format") != FORMAT:
             raise ValidationError(f"GelSight calibration {path}: metadata format is {meta.get('format')!r}, "

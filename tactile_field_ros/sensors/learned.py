@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from safetensors import SafetensorError
 from safetensors.torch import load_file, save_file
 from torch.nn import functional as F  # noqa: N812
 
@@ -106,7 +107,7 @@ def load_model(path: str | os.PathLike[str]) -> tuple[FeatsUNet, UNetConfig]:
     model = FeatsUNet(cfg.channels)
     try:
         state = load_file(str(path), device="cpu")
-    except Exception as exc:  # safetensors raises its own error types
+    except SafetensorError as exc:  # a damaged file; anything else (a bug, an OSError) is not hidden
         raise ValidationError(f"U-Net weights {path}: not a valid safetensors file: {exc}") from exc
     try:
         model.load_state_dict(state)
