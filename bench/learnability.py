@@ -24,7 +24,7 @@ Budget runs in steps, not minutes: on a shared machine minutes say nothing; the 
 printed beside the load average.
 
 Usage: nice -n 10 python bench/learnability.py [--steps 1359] [--every 200] [--variants base planes64 ...]
-       [--out runs/learnability] [--data data/learnability]
+       [--out runs/learnability] [--data data/learnability] [--time-steps 30]
 """
 
 from __future__ import annotations
@@ -173,6 +173,30 @@ def run_variant(name: str, cfg: dict[str, Any], arrays: dict[str, np.ndarray]) -
     return record
 
 
+def step_costs(base: dict[str, Any], table: dict[str, dict[str, Any]], steps: int) -> dict[str, float]:
+    """Seconds per step of each variant over ``steps`` steps, run back to back with base before and after.
+
+    The learning runs' own rates were taken hours apart under another load; these short runs share one.
+    Warm-up (the first logged 10 steps) is left out.
+    """
+    import tempfile
+
+    def seconds_per_step(overrides: dict[str, Any], root: Path) -> float:
+        cfg = {**base, **overrides, "out_dir": str(root), "epochs": steps + 10, "keep_checkpoints": False,
+               "resume": False, "checkpoint_every": 10 * (steps + 10), "log_every": 10}
+        train(cfg)
+        rows = [json.loads(line) for line in (root / "metrics.jsonl").read_text().splitlines()]
+        return (rows[-1]["time_s"] - rows[0]["time_s"]) / (rows[-1]["step"] - rows[0]["step"])
+
+    costs: dict[str, float] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        names = ["base", *[n for n in table if n != "base"], "base"]
+        for i, name in enumerate(names):
+            cost = seconds_per_step(table[name], Path(tmp) / str(i))
+            costs[name] = (costs[name] + cost) / 2 if name in costs else cost
+    return costs
+
+
 def curve(record: dict[str, Any]) -> list[dict[str, Any]]:
     """The variant's scores in step order."""
     return sorted(record["scores"].values(), key=lambda s: s["step"])
@@ -228,6 +252,8 @@ def main() -> None:
     ap.add_argument("--variants", nargs="+", default=None, help="variants to run (default: all, in order)")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability")
     ap.add_argument("--data", type=Path, default=REPO / "data/learnability")
+    ap.add_argument("--time-steps", type=int, default=0,
+                    help="also time N steps of every variant back to back (step cost against base, same load)")
     args = ap.parse_args()
     if args.steps < 1 or args.every < 1:
         raise SystemExit("--steps and --every must be positive")
@@ -265,14 +291,19 @@ def main() -> None:
         print(f"  {name:16s} IoU {last['iou']:.3f} {'met' if ok_iou else 'NOT met'}; touched level error "
               f"{last['touched_level_error']:.3f} {'met' if ok_level else 'NOT met'} ({last['step']} steps)")
     rates = {n: mean_rate(r) for n, r in records.items()}
-    if rates.get("base"):
-        print("\nstep cost against base, same machine (loaded): " + ", ".join(
-            f"{n} {r / rates['base']:.2f}x" for n, r in rates.items() if r))
+    print("\nthe learning runs' s/step come from different loads (see each timing's load average); "
+          "--time-steps compares them under one")
+    costs = step_costs(base, {n: table[n] for n in ["base", *chosen]}, args.time_steps) if args.time_steps else {}
+    if costs:
+        print(f"step cost, {args.time_steps} steps each back to back (load average {os.getloadavg()[0]:.1f} on "
+              f"{os.cpu_count()} cores): " + ", ".join(f"{n} {c:.3f} s ({c / costs['base']:.2f}x base)"
+                                                      for n, c in costs.items()))
     args.out.mkdir(parents=True, exist_ok=True)
     summary = {"object": entry["id"], "view": SOURCE_VIEW, "steps": args.steps, "probe_steps": PROBE_STEPS,
                "taus": list(EVAL_TAUS), "goal": {"iou": GOAL_IOU, "touched_level_error": GOAL_LEVEL_ERROR},
                "variants": {n: {"overrides": table[n], "curve": curve(r), "timing": r["timing"],
-                                "s_per_step": rates[n]} for n, r in records.items()}}
+                                "s_per_step": rates[n]} for n, r in records.items()},
+               "step_cost_same_load_s": costs}
     (args.out / "ablation.json").write_text(json.dumps(summary, indent=2))
     plot(records, args.out / "learning_curve.png", args.steps)
     print(f"\nwrote {args.out / 'ablation.json'} and {args.out / 'learning_curve.png'}")
