@@ -128,13 +128,17 @@ def region_masks(gt: np.ndarray) -> dict[str, np.ndarray]:
     return {"touched": touched, "surface": obj & ~inner & ~touched, "inside": inner & ~touched, "outside": ~obj}
 
 
-def score(stem: Path, arrays: dict[str, np.ndarray], view: int) -> dict[str, Any]:
-    """Tau-averaged metrics and region levels of a checkpoint's prediction from ``view`` against its truth."""
+def score(stem: Path, arrays: dict[str, np.ndarray], view: int, exact: bool = False) -> dict[str, Any]:
+    """Tau-averaged metrics and region levels of a checkpoint's prediction from ``view`` against its truth.
+
+    ``exact=False`` is ``tactile-field evaluate``'s default (the network-frame grid trilinearly resampled to the
+    object frame); ``exact=True`` is its ``--exact`` (every object-frame voxel centre queried).
+    """
     model, meta = load_checkpoint(stem)
     gt = arrays["field"].astype(np.float32)
     h, w = arrays["images"][view].shape[1:]
     cam = SourceCamera(arrays["c2w"][view].astype(np.float64), arrays["intrinsics"][view].astype(np.float64), w, h)
-    pred = predict_field(model, arrays["images"][view], cam, gt.shape, exact=False)
+    pred = predict_field(model, arrays["images"][view], cam, gt.shape, exact=exact)
     per_tau = metrics_over_taus(pred, gt, EVAL_TAUS)
     masks = region_masks(gt)
     levels = {name: {"pred": float(pred[m].mean()), "gt": float(gt[m].mean())} for name, m in masks.items()}
@@ -168,6 +172,9 @@ def run_variant(name: str, cfg: dict[str, Any], arrays: dict[str, np.ndarray]) -
         if stem.name not in record["scores"]:
             record["scores"][stem.name] = score(stem, arrays, SOURCE_VIEW)
             record_path.write_text(json.dumps(record, indent=2))
+    last_stem = out / "checkpoints" / f"step_{int(cfg['epochs']):07d}"
+    if record.get("exact_last", {}).get("step") != int(cfg["epochs"]) and last_stem.with_suffix(".json").is_file():
+        record["exact_last"] = score(last_stem, arrays, SOURCE_VIEW, exact=True)
     record["config"] = {k: cfg[k] for k in ("model", "loss", "voxel_samples", "epochs")}
     record_path.write_text(json.dumps(record, indent=2))
     return record
@@ -279,6 +286,11 @@ def main() -> None:
         for s in curve(record):
             print(format_row(name if s is curve(record)[-1] else "", s, mean_rate(record) if s is curve(record)[-1]
                              else None))
+    print("\nthe last checkpoints with exact object-frame queries (tactile-field evaluate --exact):")
+    print(HEADER)
+    for name, record in records.items():
+        if "exact_last" in record:
+            print(format_row(name, record["exact_last"], None))
     print("\nper-tau IoU at the last checkpoint:")
     print(f"{'variant':16s} " + " ".join(f"{t:>5g}" for t in EVAL_TAUS))
     for name, record in records.items():
@@ -301,8 +313,8 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     summary = {"object": entry["id"], "view": SOURCE_VIEW, "steps": args.steps, "probe_steps": PROBE_STEPS,
                "taus": list(EVAL_TAUS), "goal": {"iou": GOAL_IOU, "touched_level_error": GOAL_LEVEL_ERROR},
-               "variants": {n: {"overrides": table[n], "curve": curve(r), "timing": r["timing"],
-                                "s_per_step": rates[n]} for n, r in records.items()},
+               "variants": {n: {"overrides": table[n], "curve": curve(r), "exact_last": r.get("exact_last"),
+                                "timing": r["timing"], "s_per_step": rates[n]} for n, r in records.items()},
                "step_cost_same_load_s": costs}
     (args.out / "ablation.json").write_text(json.dumps(summary, indent=2))
     plot(records, args.out / "learning_curve.png", args.steps)
