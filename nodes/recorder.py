@@ -86,13 +86,30 @@ class RecorderParams:
     discovery_period_s: float = param(1.0, "how often new topics are looked for", low=0.05, high=60.0)
 
 
+def offered_qos_class(offers: Iterable[tuple[bool, bool]]) -> str | None:
+    """The QoS class to subscribe and record a topic with, from its publishers' (reliable, transient_local).
+
+    Why, as rosbag2 adapts its request to the offers: a latched field published before the recorder
+    subscribed reaches it only through a transient_local subscription, and the offered QoS it writes
+    is what ``ros2 bag play`` publishes with (a field replayed best effort cannot reach a reliable
+    subscriber). Reliable only if every publisher is, transient_local only if every one is. None
+    while the topic has no publisher yet (it is looked at again at the next discovery).
+    """
+    offers = list(offers)
+    if not offers:
+        return None
+    if not all(reliable for reliable, _ in offers):
+        return "sensor"
+    return "latched" if all(latched for _, latched in offers) else "reliable"
+
+
 def make_recorder_node(**node_kwargs: Any) -> Any:
     """The rclpy recorder node: raw subscriptions, bytes to the file unchanged (rclpy must be initialized)."""
     from rclpy.node import Node
-    from rclpy.qos import qos_profile_sensor_data
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
     from msg_adapters.typestore import has_type, msg_class
-    from nodes.rclpy_host import HandlerGuard, ParameterBinding
+    from nodes.rclpy_host import HandlerGuard, ParameterBinding, qos_profile
 
     class RecorderNode(Node):
         """Subscribes to the wanted topics as serialized messages and writes them to one MCAP file."""
@@ -119,12 +136,18 @@ def make_recorder_node(**node_kwargs: Any) -> Any:
                     continue
                 if not has_type(types[0]):
                     continue
-                self.recorder.add_topic(topic, types[0], "sensor")
+                qos = offered_qos_class(
+                    (info.qos_profile.reliability == ReliabilityPolicy.RELIABLE,
+                     info.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL)
+                    for info in self.get_publishers_info_by_topic(topic))
+                if qos is None:
+                    continue
+                self.recorder.add_topic(topic, types[0], qos)
                 self.create_subscription(msg_class(types[0]), topic,
                                          lambda data, t=topic: self.guard.call(t, self._write, t, data),
-                                         qos_profile_sensor_data, raw=True)
+                                         qos_profile(qos), raw=True)
                 self.subscribed.add(topic)
-                self.get_logger().info(f"recording {topic} ({types[0]})")
+                self.get_logger().info(f"recording {topic} ({types[0]}, {qos})")
 
         def _write(self, topic: str, data: bytes) -> None:
             self.recorder.write(topic, self.get_clock().now().nanoseconds, bytes(data))
@@ -147,10 +170,10 @@ def make_recorder_node(**node_kwargs: Any) -> Any:
 def main(argv: list[str] | None = None) -> int:
     """``ros2 run tactile_field_ros recorder --ros-args -p path:=out.mcap -p topics:="a,b"``.
 
-    Subscribes to the wanted topics as serialized (raw) messages, so bytes go to the file unchanged, and
-    picks up topics that appear later. ``topics`` empty records every topic. Equivalent to
-    ``ros2 bag record -s mcap``; it exists so one parameter file can describe a capture. Ctrl-C (or
-    ``ros2 launch`` stopping) closes the file properly and exits 0.
+    Subscribes to the wanted topics as serialized (raw) messages, so bytes go to the file unchanged, with
+    their publishers' QoS (:func:`offered_qos_class`), and picks up topics that appear later. ``topics``
+    empty records every topic. Equivalent to ``ros2 bag record -s mcap``; it exists so one parameter file
+    can describe a capture. Ctrl-C (or ``ros2 launch`` stopping) closes the file properly and exits 0.
     """
     from nodes.rclpy_host import run_node
 
