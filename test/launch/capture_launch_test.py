@@ -88,6 +88,10 @@ class TestCaptureGraph(unittest.TestCase):
 
     def test_sensors_flow_into_fusion(self, proc_output: Any) -> None:
         proc_output.assertWaitFor("recording /gelsight/image_raw", timeout=DEADLINE_S)
+        # Each node logs "ready" after its on_start: the relay is bound to its UDP port, and fusion has
+        # compiled its field loops (seconds on a fresh install), so no paced frame passes unseen.
+        for name in ("mocap_relay", "gelsight", "tactile_fusion"):
+            proc_output.assertWaitFor(f"{name} ready", timeout=DEADLINE_S)
         rclpy.init()
         node = rclpy.create_node("capture_probe")
         udp = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
