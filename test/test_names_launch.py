@@ -46,7 +46,7 @@ def _node_topics(env: dict[str, str], node: str) -> set[str]:
 
 def test_launch_namespace_and_remappings_match_the_local_host(ros2_install, tmp_path):
     expected = set(LocalHost([PlannerNode()], remap=RULES).topic_types())
-    assert expected == {"/tactile/field", "/robot/planner/goal", "/robot/planner/plan"}
+    assert expected == {"/tactile/field", "/robot/planner/goal", "/robot/planner/plan", "/robot/tactile/superlevel"}
     launch_file = tmp_path / "names.launch.py"
     launch_file.write_text(LAUNCH)
     with RosProcess(["ros2", "launch", str(launch_file)], ros2_install, log_path=tmp_path / "launch.log") as proc:
