@@ -275,6 +275,9 @@ def make_node(component_cls: type[Component], node_name: str | None = None, **no
                 pub = self.create_publisher(msg_class(typename), port.topic, qos_profile(port.qos))
                 self._pubs.append(pub)
                 self.component.connect(attr, lambda m, p=pub, t=typename: p.publish(registry.to_msg(m, t)))
+            # Started before it subscribes: on_start may take seconds (fusion compiles its loops), and
+            # a subscription seen in the graph tells publishers and bag players the node is listening.
+            self.component.on_start()
             for attr, port in component_cls.inputs().items():
                 typename = port.ros_type or registry.default_typename(port.msg_type)
                 self.create_subscription(msg_class(typename), port.topic,
@@ -282,7 +285,6 @@ def make_node(component_cls: type[Component], node_name: str | None = None, **no
             period = self.component.timer_period_s  # may depend on parameters (a property)
             if period:
                 self.create_timer(period, self._on_timer)
-            self.component.on_start()
             self.get_logger().info(f"{component_cls.name} ready: {len(component_cls.inputs())} subscription(s), "
                                    f"{len(self._pubs)} publisher(s), timer {period or 'none'}")
 
