@@ -13,10 +13,11 @@ so corrupted payloads are never passed on; a CRC of 0 means "not computed" (MCAP
 
 from __future__ import annotations
 
-import zlib
 from typing import BinaryIO
 
 from mcap.records import Chunk
+
+from msg_adapters.recording.crc import crc32
 
 from .errors import RecordingError
 from .lexer import CHUNK_FIXED_HEAD, RECORD_HEAD, whole_records_length
@@ -36,7 +37,7 @@ def chunk_data(chunk: Chunk, *, validate_crc: bool = True) -> bytes:
         raise RecordingError(f"chunk: {len(data)}{'+' if len(data) > size else ''} bytes after decompression, "
                              f"header says {size}")
     if validate_crc and chunk.uncompressed_crc != 0:
-        crc = zlib.crc32(data)
+        crc = crc32(data)
         if crc != chunk.uncompressed_crc:
             raise RecordingError(f"chunk: CRC mismatch (corrupt chunk: header says {chunk.uncompressed_crc:#010x}, "
                                  f"data gives {crc:#010x})")

@@ -17,6 +17,11 @@ import zlib
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 
+try:  # ISA-L's CRC-32 (same values as zlib's) runs ~5x faster here (11 vs 2.2 GB/s on one core)
+    from isal.isal_zlib import crc32
+except ImportError:  # requirements.txt pins isal; without it recordings are still checked, only slower
+    crc32 = zlib.crc32
+
 _POLYNOMIAL = 0xEDB88320  # reflected CRC-32 (zlib, MCAP)
 _MAX_LENGTH_BITS = 64  # MCAP lengths are uint64
 
@@ -72,7 +77,7 @@ def crc32_of(pieces: Sequence[bytes | bytearray | memoryview]) -> int:
     """CRC-32 of the concatenation of ``pieces`` (no copy)."""
     crc = 0
     for piece in pieces:
-        crc = zlib.crc32(piece, crc)
+        crc = crc32(piece, crc)
     return crc
 
 

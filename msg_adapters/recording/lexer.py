@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import io
 import struct
-import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import BinaryIO
@@ -45,6 +44,8 @@ from mcap.records import (
     Statistics,
     SummaryOffset,
 )
+
+from msg_adapters.recording.crc import crc32
 
 from .crc import crc32_combine
 from .errors import RecordingError
@@ -103,18 +104,18 @@ class _DataCrc:
     """
 
     def __init__(self) -> None:
-        self.value = zlib.crc32(MAGIC)
+        self.value = crc32(MAGIC)
 
     def add(self, head: bytes, body: bytes, record: McapRecord | None) -> None:
-        self.value = zlib.crc32(head, self.value)
+        self.value = crc32(head, self.value)
         if isinstance(record, Chunk) and record.compression == "" and record.uncompressed_crc != 0:
             data_start = CHUNK_FIXED_HEAD.size + len(record.compression.encode()) + 8
             data_end = data_start + len(record.data)
-            self.value = zlib.crc32(body[:data_start], self.value)
+            self.value = crc32(body[:data_start], self.value)
             self.value = crc32_combine(self.value, record.uncompressed_crc, len(record.data))
-            self.value = zlib.crc32(body[data_end:], self.value)
+            self.value = crc32(body[data_end:], self.value)
         else:
-            self.value = zlib.crc32(body, self.value)
+            self.value = crc32(body, self.value)
 
 
 def parse_body(opcode: int, body: bytes) -> McapRecord | None:

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import os
 import struct
-import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -41,6 +40,8 @@ from mcap.records import (
     Statistics,
     SummaryOffset,
 )
+
+from msg_adapters.recording.crc import crc32
 
 from .. import typestore as ts
 from .bag_metadata import ROSBAG2_METADATA_KEY, ROSBAG2_METADATA_NAME, TopicRecord, bag_metadata_yaml
@@ -318,7 +319,7 @@ class McapRecorder:
         if self._data_crc is None:
             return
         if crc is None and len(data) < _INLINE_CRC_BYTES:
-            self._data_crc = zlib.crc32(data, self._data_crc)
+            self._data_crc = crc32(data, self._data_crc)
             return
         if crc is None:  # a compressed chunk: hashed on the CRC threads
             crc = self._crc_workers.submit([data])()
@@ -462,8 +463,8 @@ class McapRecorder:
         for offset in offsets:
             offset.write(builder)
         summary = builder.end()
-        crc = zlib.crc32(summary)
-        crc = zlib.crc32(struct.pack("<BQQQ", Opcode.FOOTER, 20, summary_start, summary_offset_start), crc)
+        crc = crc32(summary)
+        crc = crc32(struct.pack("<BQQQ", Opcode.FOOTER, 20, summary_start, summary_offset_start), crc)
         self._write(summary)
         self._write_record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
                                   summary_crc=crc))
