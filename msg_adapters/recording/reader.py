@@ -21,7 +21,7 @@ from collections import OrderedDict
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, BinaryIO, NamedTuple
+from typing import TYPE_CHECKING, Any, BinaryIO, NamedTuple
 
 from mcap.opcode import Opcode
 from mcap.records import Channel, Chunk, Header, Message, Metadata, Schema
@@ -33,6 +33,9 @@ from .lexer import RECORD_HEAD, LexResult, file_size, index_chunk, lex_file, mes
 from .schemas import decoder_for
 from .summary_chunks import chunks_after, read_indexed_chunk
 from .topic_names import root_qualified, root_qualified_set
+
+if TYPE_CHECKING:  # info imports this module
+    from .info import BagInfo
 
 _log = logging.getLogger(__name__)
 
@@ -330,7 +333,7 @@ class McapRecording:
         except ValueError as exc:
             raise RecordingError(f"{self.path}: malformed rosbag2 metadata record: {exc}") from exc
 
-    def info(self):
+    def info(self) -> BagInfo:
         """A :class:`~msg_adapters.recording.info.BagInfo` (what ``ros2 bag info`` shows)."""
         from .info import bag_info
 
