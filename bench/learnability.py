@@ -14,7 +14,8 @@ minutes of 2 unloaded cores give (``PROBE_STEPS``).
 Variants test what might cap the fit, each one change against ``base`` (the shipped recipe from scratch):
 ``planes64`` (64^2 triplanes from the same 16^2 tokens: ``triplane_upsample: 4``), ``iou_taus_to_0.9`` (the
 soft IoU over ``EVAL_TAUS`` instead of thresholds that stop at 0.65), ``voxels_x4`` (4x the voxel samples
-per step), ``combined`` (all three) and ``steps_x2`` (twice the budget: is it the optimization that is short?).
+per step), ``combined`` (all three), ``combined_32`` (the last two on 32^2 planes: does combined need the 64^2
+ones?) and ``steps_x2`` (twice the budget: is it the optimization that is short?).
 
 Everything is built with the package's own commands and cached under ``data/learnability/`` (idempotent: a
 stage whose output exists is skipped); training goes through ``train()`` and resumes from its last checkpoint,
@@ -118,7 +119,8 @@ def variants(base: dict[str, Any]) -> dict[str, dict[str, Any]]:
     taus = {"loss": {**base["loss"], "taus": list(EVAL_TAUS)}}
     voxels = {"voxel_samples": 4 * int(base["voxel_samples"])}
     return {"base": {}, "planes64": planes64, "iou_taus_to_0.9": taus, "voxels_x4": voxels,
-            "combined": {**planes64, **taus, **voxels}, "steps_x2": {"epochs": 2 * int(base["epochs"])}}
+            "combined": {**planes64, **taus, **voxels}, "combined_32": {**taus, **voxels},
+            "steps_x2": {"epochs": 2 * int(base["epochs"])}}
 
 
 def region_masks(gt: np.ndarray) -> dict[str, np.ndarray]:

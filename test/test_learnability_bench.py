@@ -41,6 +41,8 @@ def test_every_variant_is_a_valid_config_with_its_one_change(bench, tmp_path):
     combined = configs["combined"]
     assert (get_config(combined.model).triplane_high_res, combined.loss_weights().taus, combined.voxel_samples) == (
         64, EVAL_TAUS, 4 * ref.voxel_samples)
+    c32 = configs["combined_32"]
+    assert (c32.model, c32.loss_weights().taus, c32.voxel_samples) == (ref.model, EVAL_TAUS, 4 * ref.voxel_samples)
     # one change each: everything else equals base
     changed = {"planes64": "model", "iou_taus_to_0.9": "loss", "voxels_x4": "voxel_samples", "steps_x2": "epochs"}
     for name, key in changed.items():
