@@ -20,12 +20,13 @@ from nodes.component import Component
 from nodes.graph import build_components
 from nodes.local_host import HostStats, LocalHost
 from nodes.names import Remap
+from nodes.param_specs import INT64_MAX
 from nodes.recorder import RecorderSink
 from nodes.replay import replay_source
 from tactile_field_ros.validation import ValidationError
 
 #: The longest run: stamps are int64 nanoseconds (ROS 2 time), about 292 years.
-MAX_DURATION_NS = 2**63 - 1
+MAX_DURATION_NS = INT64_MAX
 
 
 @dataclass

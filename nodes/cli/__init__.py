@@ -18,7 +18,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 
-from nodes.cli._args import OneLineParser
+from nodes.cli._args import EXIT_USAGE, OneLineParser
 from nodes.cli._errors import (
     EXIT_FAILURE,
     EXIT_INTERNAL_ERROR,
@@ -62,7 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         format="[%(levelname)s] %(name)s: %(message)s")
     if not getattr(args, "func", None):
         parser.print_help()
-        return 2
+        return EXIT_USAGE
     try:
         return int(args.func(args) or 0)
     except KeyboardInterrupt:

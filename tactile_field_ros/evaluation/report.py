@@ -19,8 +19,8 @@ from tactile_field_ros.validation import ValidationError
 #: object, the geometry-only regime) and an even sweep of the pressure range, as the paper's Figs 3-5.
 EVAL_TAUS: tuple[float, ...] = (0.005, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
 METRIC_KEYS: tuple[str, ...] = ("iou", "chamfer", "f1")
-#: The paper's Table I ratios of ours over LRM (0.095/0.052, 0.2450/0.3331, 0.2474/0.0622), rounded as the
-#: issue states them: IoU at least 1.8x, Chamfer at most 0.74x, F1 at least 4x.
+#: The paper's Table I ratios of ours over LRM (0.095/0.052, 0.2450/0.3331, 0.2474/0.0622), rounded down to
+#: the margins a result must show: IoU at least 1.8x, Chamfer at most 0.74x, F1 at least 4x.
 PAPER_MARGINS: dict[str, tuple[str, float]] = {"iou": (">=", 1.8), "chamfer": ("<=", 0.74), "f1": (">=", 4.0)}
 #: Alpha 0.5 across one voxel of a 100^3 grid over [-1, 1]^3: 1 - exp(-sigma * 0.02) = 0.5.
 SIGMA_ALPHA_HALF_100 = float(np.log(2.0) / 0.02)
