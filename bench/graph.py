@@ -268,8 +268,8 @@ def run_rclpy(rec: Path, calibration: Path, clock_offset_ns: int, rate: float, w
         cwd=REPO, stdout=open(work / "recorder.log", "w"), stderr=subprocess.STDOUT, start_new_session=True)
     try:
         # the recorder subscribes to what it discovers (every second): every recorded topic needs 2 readers
-        played = play(rec, rate, {"gelsight/image_raw": 2, "mocap/gelsight/pose": 2, "mocap/object/pose": 2,
-                                  "camera/color/image_raw": 1})
+        played = play(rec, rate, {"/gelsight/image_raw": 2, "/mocap/gelsight/pose": 2, "/mocap/object/pose": 2,
+                                  "/camera/color/image_raw": 1})
         time.sleep(2.0)  # the last frames drain through gelsight -> fusion
     finally:
         for p in procs.values():
@@ -289,7 +289,7 @@ def run_rclpy(rec: Path, calibration: Path, clock_offset_ns: int, rate: float, w
             raise RuntimeError(f"bench: {name} wrote no report; its log:\n{(work / (name + '.log')).read_text()}")
         results[name] = json.loads(path.read_text())
     fusion = results["tactile_fusion"]
-    rec_counts = {t.name.lstrip("/"): t.count for t in open_recording(recorded).topics()}
+    rec_counts = {t.name: t.count for t in open_recording(recorded).topics()}
     return {"played": played, "recorded": rec_counts, "frames_fused": fusion["frames_fused"],
             "frames_dropped": fusion["frames_dropped"],
             "pending": fusion["pending"], "nodes": {n: r["nodes"] for n, r in results.items()}}
