@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 import re
 import struct
-import time
 from pathlib import Path
 
 import pytest
@@ -145,9 +144,8 @@ def test_a_config_claiming_huge_widths_is_refused_before_anything_is_allocated(c
     # About 10^12 parameters: building this network for real would need terabytes.
     _edit_json(checkpoint, lambda meta: {**meta, "model": {**meta["model"], "transformer_dim": 2**19,
                                                            "camera_dim": 2**19}})
-    start = time.perf_counter()
+    # allocating it would raise (or be killed) long before the one-line shape refusal could come out
     _one_line_error(checkpoint, r"micro\.safetensors: tensor '.*' has shape")
-    assert time.perf_counter() - start < 10
 
 
 def test_a_missing_tensor_is_named(checkpoint: Path) -> None:

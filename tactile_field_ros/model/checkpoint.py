@@ -116,11 +116,6 @@ def read_checkpoint_meta(path: str | os.PathLike[str]) -> dict[str, Any]:
     return meta
 
 
-def checkpoint_config(path: str | os.PathLike[str]) -> ModelConfig:
-    """The model config a checkpoint's JSON holds, its errors naming the file."""
-    return _model_config(read_checkpoint_meta(path), checkpoint_stem(path))
-
-
 def _model_config(meta: dict[str, Any], stem: Path) -> ModelConfig:
     try:
         return ModelConfig.from_dict(meta["model"])

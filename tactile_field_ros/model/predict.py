@@ -92,7 +92,7 @@ def _sync(device: torch.device) -> None:
 def predict_field(model: TactileLRM, image: np.ndarray | torch.Tensor,
                   camera: SourceCamera | np.ndarray | None = None, grid_shape: tuple[int, int, int] = (100, 100, 100),
                   *, chunk: int = 262_144, timings: PredictTimings | None = None, exact: bool = True) -> np.ndarray:
-    """Predicted tactile field (D, H, W) float32 on the brief's grid over [-1, 1]^3.
+    """Predicted tactile field (D, H, W) float32 on the paper's grid over [-1, 1]^3.
 
     ``image``: (H, W, 3) or (3, H, W), uint8 or float in [0, 1]. ``camera``: a :class:`SourceCamera` (grid in
     the object frame), a normalized 16-d camera feature (grid in the network frame) or None (OpenLRM's

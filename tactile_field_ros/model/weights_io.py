@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import torch
+from safetensors import SafetensorError
 from safetensors.torch import load_file
 
 from tactile_field_ros.types import ValidationError
@@ -118,7 +119,7 @@ def read_tensor_file(path: str | os.PathLike[str]) -> dict[str, Any]:
         check_safetensors_layout(path)
         try:
             return load_file(str(path), device="cpu")
-        except Exception as exc:  # safetensors raises its own error types
+        except SafetensorError as exc:  # a damaged file; anything else (a bug, an OSError) is not hidden
             raise ValidationError(f"weights file {path}: not a valid safetensors file: {exc}") from exc
     if path.suffix in LEGACY_SUFFIXES:
         try:
