@@ -19,6 +19,7 @@ from __future__ import annotations
 import importlib
 import signal
 import sys
+from collections.abc import Callable
 
 
 def _run(module: str) -> int:
@@ -32,36 +33,17 @@ def _run(module: str) -> int:
     return status
 
 
-def camera() -> int:
-    """``ros2 run tactile_field_ros camera``."""
-    return _run("nodes.camera")
+def _entry(name: str) -> Callable[[], int]:
+    """The console-script function of the node executable ``name`` (its module is ``nodes.<name>``)."""
+
+    def main() -> int:
+        return _run(f"nodes.{name}")
+
+    main.__name__ = main.__qualname__ = name
+    main.__doc__ = f"``ros2 run tactile_field_ros {name}``."
+    return main
 
 
-def gelsight() -> int:
-    """``ros2 run tactile_field_ros gelsight``."""
-    return _run("nodes.gelsight")
-
-
-def mocap_relay() -> int:
-    """``ros2 run tactile_field_ros mocap_relay``."""
-    return _run("nodes.mocap_relay")
-
-
-def tactile_fusion() -> int:
-    """``ros2 run tactile_field_ros tactile_fusion``."""
-    return _run("nodes.tactile_fusion")
-
-
-def field_predictor() -> int:
-    """``ros2 run tactile_field_ros field_predictor``."""
-    return _run("nodes.field_predictor")
-
-
-def planner() -> int:
-    """``ros2 run tactile_field_ros planner``."""
-    return _run("nodes.planner")
-
-
-def recorder() -> int:
-    """``ros2 run tactile_field_ros recorder``."""
-    return _run("nodes.recorder")
+#: The node executables, in the order setup.py lists them (each is ``nodes.executables:<name>``).
+NODE_EXECUTABLES = ("camera", "gelsight", "mocap_relay", "tactile_fusion", "field_predictor", "planner", "recorder")
+camera, gelsight, mocap_relay, tactile_fusion, field_predictor, planner, recorder = map(_entry, NODE_EXECUTABLES)

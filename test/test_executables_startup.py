@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+import re
 import signal
 import sys
 import time
@@ -61,9 +62,11 @@ def test_a_sigint_while_a_refused_node_unloads_keeps_its_exit_status(tmp_path: P
 
 def test_every_console_script_goes_through_the_guard(repo_root: Path) -> None:
     text = (repo_root / "setup.py").read_text()
-    for name in ("camera", "gelsight", "mocap_relay", "tactile_fusion", "field_predictor", "planner", "recorder"):
+    for name in executables.NODE_EXECUTABLES:
         assert f'"{name} = nodes.executables:{name}"' in text
         assert callable(getattr(executables, name))
+    others = set(re.findall(r'"([\w-]+) = nodes\.', text)) - set(executables.NODE_EXECUTABLES)
+    assert others == {"tactile-field"}, f"console scripts that bypass the guard: {others}"
 
 
 @pytest.mark.parametrize("delay_s", [0.3, 1.5])
