@@ -64,6 +64,10 @@ class PlannerNode(Component):
     def on_field(self, grid: VoxelGrid) -> None:
         """A new field: keep it and plan on it."""
         self._field = grid
+        # drawn once per field, not per goal: the set changes with the field (and the markers of a large
+        # set cost one point per voxel)
+        p = self.params
+        self.superlevel.publish(SuperlevelSet(grid, p.tau if p.mode == "threshold" else p.tau_max))
         self.replan()
 
     def on_goal(self, sample: PoseSample) -> None:
@@ -78,7 +82,6 @@ class PlannerNode(Component):
         if self._field is None:
             return
         p = self.params
-        self.superlevel.publish(SuperlevelSet(self._field, p.tau if p.mode == "threshold" else p.tau_max))
         start = np.asarray(p.start, float)
         budget = {"max_iterations": p.max_iterations} if p.max_iterations else {}
         try:

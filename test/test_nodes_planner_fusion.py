@@ -13,7 +13,7 @@ from nodes.planner import PlannerNode, PlannerParams
 from nodes.tactile_fusion import MAX_PENDING_FRAMES, FusionParams, TactileFusionNode
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.planning.scenes import synthetic_field
-from tactile_field_ros.types import PlannedPath, PoseSample, TactileCloud, ValidationError
+from tactile_field_ros.types import PlannedPath, PoseSample, SuperlevelSet, TactileCloud, ValidationError, VoxelGrid
 
 
 def test_planner_node_plans_around_the_field_and_publishes_a_path() -> None:
@@ -149,3 +149,20 @@ def test_frames_time_out_when_the_object_is_never_tracked() -> None:
     host.close()
     assert fusion.frames_fused == 0 and len(fusion._pending) <= 6  # frames within 0.5 s of the last pose wait
     assert fusion.frames_dropped == {"no_pose_in_time": 20 - len(fusion._pending)}
+
+
+def test_planner_draws_the_avoided_set_once_per_field_not_per_goal() -> None:
+    values = np.zeros((16, 16, 16), np.float32)
+    values[6:10, 6:10, 6:10] = 0.8
+    field = VoxelGrid.unit_cube(values, "object", 1_000)
+    planner = PlannerNode(PlannerParams(tau=0.5, start=[-0.9, 0, 0], goal=[0.9, 0, 0], time_limit=0.05))
+    drawn: list[SuperlevelSet] = []
+    host = LocalHost([planner])
+    host.add_sink(type("Seen", (), {"wants": lambda self, t: t == "/tactile/superlevel",
+                                    "write": lambda self, t, n, s, m: drawn.append(m), "close": lambda self: None})())
+    goal = PoseSample(2_000, "object", "goal", Pose(np.array([0.9, 0.5, 0.0]), np.array([0.0, 0.0, 0.0, 1.0])))
+    host.add_source([("tactile/predicted_field", 1_000, field), ("planner/goal", 2_000, goal),
+                     ("planner/goal", 3_000, goal)])
+    with host:
+        host.run()
+    assert len(drawn) == 1 and drawn[0].grid is field and drawn[0].tau == 0.5
