@@ -51,7 +51,7 @@ from tactile_field_ros.model.training import load_train_config, train
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "tactile_field_ros/model/configs"
-#: The issue's probe: tiny from scratch, full loss, one (object, view) sample a step, 10 min of 2 unloaded cores.
+#: The reference probe: tiny from scratch, full loss, one (object, view) sample a step, 10 min of 2 unloaded cores.
 PROBE_STEPS = 1359
 GOAL_IOU = 0.7
 GOAL_LEVEL_ERROR = 0.05
