@@ -3,7 +3,7 @@
 """ament_python build of tactile_field_ros: executables to lib/<pkg>, data files to share/<pkg>.
 
 Launch files, parameter files and the viewer configs (rviz/, foxglove/) go to share/<pkg>, where
-nodes/share.py finds them through the ament index.
+tactile_field_ros/nodes/share.py finds them through the ament index.
 """
 
 from glob import glob
@@ -14,14 +14,14 @@ PACKAGE = "tactile_field_ros"
 
 #: Node executables (``ros2 run tactile_field_ros <name>``) and the command-line tool.
 CONSOLE_SCRIPTS = [
-    "camera = nodes.executables:camera",
-    "gelsight = nodes.executables:gelsight",
-    "mocap_relay = nodes.executables:mocap_relay",
-    "tactile_fusion = nodes.executables:tactile_fusion",
-    "field_predictor = nodes.executables:field_predictor",
-    "planner = nodes.executables:planner",
-    "recorder = nodes.executables:recorder",
-    "tactile-field = nodes.cli:main",
+    "camera = tactile_field_ros.nodes.executables:camera",
+    "gelsight = tactile_field_ros.nodes.executables:gelsight",
+    "mocap_relay = tactile_field_ros.nodes.executables:mocap_relay",
+    "tactile_fusion = tactile_field_ros.nodes.executables:tactile_fusion",
+    "field_predictor = tactile_field_ros.nodes.executables:field_predictor",
+    "planner = tactile_field_ros.nodes.executables:planner",
+    "recorder = tactile_field_ros.nodes.executables:recorder",
+    "tactile-field = tactile_field_ros.cli:main",
 ]
 
 setup(

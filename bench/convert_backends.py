@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from msg_adapters import registry, typestore
+from tactile_field_ros.msg_adapters import registry, typestore
 from tactile_field_ros.types import ImageFrame, VoxelGrid
 
 

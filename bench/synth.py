@@ -55,7 +55,7 @@ def main() -> None:
     ap.add_argument("--width", type=int, default=640)
     ap.add_argument("--height", type=int, default=480)
     ap.add_argument("--kinds", default="plant,light,heavy")
-    ap.add_argument("--record", action="store_true", help="also write the stream to MCAP via nodes.capture")
+    ap.add_argument("--record", action="store_true", help="also write the stream to MCAP (jobs.capture)")
     args = ap.parse_args()
     ref = reference_seconds(args.views, args.frames, args.width, args.height)
     print(f"reference (numpy noise for {args.views} x {args.width}x{args.height} + {args.frames} x 320x240 images): "
@@ -75,7 +75,7 @@ def main() -> None:
         n_msgs = 0
         t1 = time.perf_counter()
         if args.record:
-            from nodes.capture import record_stream
+            from tactile_field_ros.jobs.capture import record_stream
 
             with tempfile.TemporaryDirectory() as tmp:
                 record_stream(capture_events(plan), Path(tmp) / "bench.mcap", plan.metadata())

@@ -56,15 +56,19 @@ def ros_env(extra: Mapping[str, str] | None = None) -> dict[str, str]:
     return env
 
 
-def colcon_build(repo_root: Path, workspace: Path, timeout_s: float = 300) -> Path:
-    """``colcon build`` a copy of the package in ``workspace``; returns the install prefix of the package."""
+def colcon_build(repo_root: Path, workspace: Path, timeout_s: float = 300, symlink_install: bool = False) -> Path:
+    """``colcon build`` a copy of the package in ``workspace``; returns the install prefix of the package.
+
+    ``symlink_install`` builds as developers do (``--symlink-install``: Python sources linked, not copied).
+    """
     colcon = Path(sys.executable).parent / "colcon"
     if not colcon.exists():
         colcon = Path(shutil.which("colcon") or "colcon")
     src = workspace / "src" / PACKAGE
     shutil.copytree(repo_root, src, ignore=WORKSPACE_IGNORED)
     proc = subprocess.run(
-        [str(colcon), "build", "--base-paths", "src", "--event-handlers", "console_direct-"],
+        [str(colcon), "build", "--base-paths", "src", "--event-handlers", "console_direct-",
+         *(["--symlink-install"] if symlink_install else [])],
         cwd=workspace, env=ros_env(), capture_output=True, text=True, timeout=timeout_s,
     )
     if proc.returncode != 0:
@@ -74,15 +78,27 @@ def colcon_build(repo_root: Path, workspace: Path, timeout_s: float = 300) -> Pa
 
 
 def installed_env(prefix: Path, extra: Mapping[str, str] | None = None) -> dict[str, str]:
-    """The environment after ``source install/setup.bash``: the package prefix ahead of ROS 2 itself."""
+    """The environment after ``source install/setup.bash``: the package's colcon hooks applied over ROS 2's.
+
+    The hooks are read from the install's ``share/<pkg>/package.dsv`` as colcon's setup scripts do, so a
+    ``--symlink-install`` build gets its build directory on PYTHONPATH (``pythonpath_develop``) too.
+    """
     env = ros_env(extra)
-    site = next((prefix / "lib").glob("python3*/site-packages"))
 
     def prepend(var: str, value: Path) -> None:
-        env[var] = os.pathsep.join([str(value)] + ([env[var]] if env.get(var) else []))
+        parts = [p for p in env.get(var, "").split(os.pathsep) if p and p != str(value)]
+        env[var] = os.pathsep.join([str(value), *parts])
 
-    prepend("AMENT_PREFIX_PATH", prefix)
-    prepend("PYTHONPATH", site)
+    for line in (prefix / "share" / PACKAGE / "package.dsv").read_text().splitlines():
+        kind, _, hook = line.partition(";")
+        if kind != "source" or not hook.endswith(".dsv"):
+            continue
+        for entry in (prefix / hook).read_text().splitlines():
+            action, var, *values = entry.split(";")
+            if action != "prepend-non-duplicate":
+                raise ValueError(f"{prefix / hook}: colcon hook action {action!r} is not handled here")
+            for value in values:
+                prepend(var, (prefix / value).resolve() if value else prefix)
     prepend("PATH", prefix / "bin")
     return env
 

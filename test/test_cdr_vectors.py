@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from msg_adapters import registry, typestore
-from msg_adapters.convert._backend import make
-from msg_adapters.convert.stamps import header_msg, stamp_msg
+from tactile_field_ros.msg_adapters import registry, typestore
+from tactile_field_ros.msg_adapters.convert._backend import make
+from tactile_field_ros.msg_adapters.convert.stamps import header_msg, stamp_msg
 from tactile_field_ros.types import PoseSample
 
 

@@ -7,10 +7,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from msg_adapters import typestore as ts
-from msg_adapters.convert._backend import make
-from msg_adapters.convert.camera_info import CAMERA_INFO_TYPE, camera_info_from_msg, camera_info_to_msg
-from msg_adapters.convert.stamps import header_msg
+from tactile_field_ros.msg_adapters import typestore as ts
+from tactile_field_ros.msg_adapters.convert._backend import make
+from tactile_field_ros.msg_adapters.convert.camera_info import (
+    CAMERA_INFO_TYPE,
+    camera_info_from_msg,
+    camera_info_to_msg,
+)
+from tactile_field_ros.msg_adapters.convert.stamps import header_msg
 from tactile_field_ros.types import CameraIntrinsics, ValidationError
 
 

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from msg_adapters import registry
-from msg_adapters import typestore as ts
-from msg_adapters.convert.markers import MARKER_ARRAY_TYPE, superlevel_colors, superlevel_markers
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters import typestore as ts
+from tactile_field_ros.msg_adapters.convert.markers import MARKER_ARRAY_TYPE, superlevel_colors, superlevel_markers
 from tactile_field_ros.types import SuperlevelSet, ValidationError, VoxelGrid
 
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from msg_adapters import typestore as ts
-from msg_adapters.convert.path import PATH_TYPE, path_from_msg, path_to_msg, tangent_orientations
+from tactile_field_ros.msg_adapters import typestore as ts
+from tactile_field_ros.msg_adapters.convert.path import PATH_TYPE, path_from_msg, path_to_msg, tangent_orientations
 from tactile_field_ros.types import PlannedPath, ValidationError
 
 

@@ -11,9 +11,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from msg_adapters import typestore as ts
-from msg_adapters.convert._backend import make
-from msg_adapters.convert.pointcloud import (
+from tactile_field_ros.msg_adapters import typestore as ts
+from tactile_field_ros.msg_adapters.convert._backend import make
+from tactile_field_ros.msg_adapters.convert.pointcloud import (
     POINTCLOUD2_TYPE,
     build_cloud,
     cloud_view,
@@ -21,7 +21,7 @@ from msg_adapters.convert.pointcloud import (
     tactile_cloud_from_msg,
     tactile_cloud_to_msg,
 )
-from msg_adapters.convert.stamps import header_msg
+from tactile_field_ros.msg_adapters.convert.stamps import header_msg
 from tactile_field_ros.types import TactileCloud, ValidationError
 
 # PointField datatype -> struct format character (the independent packer the tests use).

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from msg_adapters import typestore as ts
-from msg_adapters.convert import pose as conv
-from msg_adapters.convert._backend import make
 from tactile_field_ros.geometry import Pose
+from tactile_field_ros.msg_adapters import typestore as ts
+from tactile_field_ros.msg_adapters.convert import pose as conv
+from tactile_field_ros.msg_adapters.convert._backend import make
 from tactile_field_ros.types import PoseSample, ValidationError
 
 

@@ -20,10 +20,10 @@ rclpy_serialization = pytest.importorskip(
 
 from core_equality import assert_same_core  # noqa: E402
 
-from msg_adapters import registry  # noqa: E402
-from msg_adapters import typestore as ts  # noqa: E402
-from msg_adapters.convert import _backend, markers  # noqa: E402
 from tactile_field_ros.geometry import Pose  # noqa: E402
+from tactile_field_ros.msg_adapters import registry  # noqa: E402
+from tactile_field_ros.msg_adapters import typestore as ts  # noqa: E402
+from tactile_field_ros.msg_adapters.convert import _backend, markers  # noqa: E402
 from tactile_field_ros.types import (  # noqa: E402
     CameraIntrinsics,
     ImageFrame,

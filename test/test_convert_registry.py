@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from core_equality import assert_same_core
 
-from msg_adapters import registry, typestore
 from tactile_field_ros.geometry import Pose
+from tactile_field_ros.msg_adapters import registry, typestore
 from tactile_field_ros.types import (
     CameraIntrinsics,
     ImageFrame,

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from msg_adapters import typestore as ts
-from msg_adapters.convert._backend import make
-from msg_adapters.convert.stamps import MAX_STAMP_NS, header_msg, read_header, stamp_msg, stamp_ns
+from tactile_field_ros.msg_adapters import typestore as ts
+from tactile_field_ros.msg_adapters.convert._backend import make
+from tactile_field_ros.msg_adapters.convert.stamps import MAX_STAMP_NS, header_msg, read_header, stamp_msg, stamp_ns
 from tactile_field_ros.types import ValidationError
 
 

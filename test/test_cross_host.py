@@ -24,9 +24,9 @@ import yaml
 from ros2_support import RosProcess, run_bounded
 from rosbag2_support import START_TIMEOUT_S, replay_files, small_capture, take_latched, wait_subscribed
 
-from msg_adapters import registry
-from msg_adapters.recording.reader import open_recording
-from nodes.cli import main as cli
+from tactile_field_ros.cli import main as cli
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters.recording.reader import open_recording
 from tactile_field_ros.types import VoxelGrid
 
 GRID = 24

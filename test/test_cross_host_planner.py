@@ -19,10 +19,10 @@ import yaml
 from ros2_support import RosProcess, run_bounded
 from rosbag2_support import START_TIMEOUT_S, start_taking, wait_subscribed
 
-from msg_adapters import registry
-from msg_adapters.recording import McapRecorder
-from msg_adapters.recording.reader import open_recording
-from nodes.cli import main as cli
+from tactile_field_ros.cli import main as cli
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters.recording import McapRecorder
+from tactile_field_ros.msg_adapters.recording.reader import open_recording
 from tactile_field_ros.types import PlannedPath, VoxelGrid
 
 FIELD_TOPIC, PATH_TOPIC = "/tactile/predicted_field", "/planner/path"

@@ -16,9 +16,9 @@ import json
 import numpy as np
 import pytest
 
-from nodes.capture import record_stream
-from nodes.cli import main as cli
-from nodes.dataset_builder import (
+from tactile_field_ros.cli import main as cli
+from tactile_field_ros.jobs.capture import record_stream
+from tactile_field_ros.jobs.dataset_builder import (
     BuildParams,
     assemble_dataset,
     build_dataset,

@@ -16,8 +16,7 @@ import json
 import numpy as np
 import pytest
 
-from nodes.cli import main as cli
-from nodes.evaluate import EvalParams, evaluate
+from tactile_field_ros.cli import main as cli
 from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.qualitative import QualitativeRow, plot_qualitative, project_field
 from tactile_field_ros.evaluation.report import (
@@ -29,6 +28,7 @@ from tactile_field_ros.evaluation.report import (
     ratios,
 )
 from tactile_field_ros.field_io import load_field
+from tactile_field_ros.jobs.evaluate import EvalParams, evaluate
 from tactile_field_ros.model.checkpoint import save_checkpoint
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import write_dataset

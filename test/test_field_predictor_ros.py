@@ -17,9 +17,9 @@ import yaml
 from ros2_support import RosProcess
 from rosbag2_support import take_latched, wait_subscribed
 
-from msg_adapters import registry
-from nodes.graph_runner import build_components
-from nodes.local_host import LocalHost
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.nodes.graph_runner import build_components
+from tactile_field_ros.nodes.local_host import LocalHost
 from tactile_field_ros.synth.objects import make_object
 from tactile_field_ros.types import VoxelGrid
 

@@ -15,11 +15,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nodes.camera import CameraNode, CameraParams
-from nodes.field_predictor import FieldPredictorNode, PredictorParams
-from nodes.local_host import LocalHost
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.model.checkpoint import load_checkpoint
+from tactile_field_ros.nodes.camera import CameraNode, CameraParams
+from tactile_field_ros.nodes.field_predictor import FieldPredictorNode, PredictorParams
+from tactile_field_ros.nodes.local_host import LocalHost
 from tactile_field_ros.sensors.segmentation import mask_iou
 from tactile_field_ros.synth.camera_sweep import evaluation_views
 from tactile_field_ros.synth.objects import make_object
@@ -33,7 +33,7 @@ PERIOD_NS = 500_000_000  # the camera at 2 Hz
 
 @pytest.fixture(scope="module")
 def model():
-    from nodes.field_predictor import DEFAULT_CHECKPOINT
+    from tactile_field_ros.nodes.field_predictor import DEFAULT_CHECKPOINT
 
     net, _ = load_checkpoint(str(DEFAULT_CHECKPOINT))
     return net.eval()

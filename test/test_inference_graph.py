@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from nodes.camera import CameraNode, CameraParams
-from nodes.field_predictor import DEFAULT_CHECKPOINT, FieldPredictorNode, PredictorParams
-from nodes.graph_runner import run_graph
-from nodes.local_host import LocalHost
-from nodes.planner import PlannerNode, PlannerParams
+from tactile_field_ros.nodes.camera import CameraNode, CameraParams
+from tactile_field_ros.nodes.field_predictor import DEFAULT_CHECKPOINT, FieldPredictorNode, PredictorParams
+from tactile_field_ros.nodes.graph_runner import run_graph
+from tactile_field_ros.nodes.local_host import LocalHost
+from tactile_field_ros.nodes.planner import PlannerNode, PlannerParams
 from tactile_field_ros.types import VoxelGrid
 
 

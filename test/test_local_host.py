@@ -10,14 +10,14 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from msg_adapters import registry
-from msg_adapters.recording.reader import open_recording
-from nodes.capture import record_stream
-from nodes.component import Component, In, Out, param, params_from_mapping
-from nodes.graph import load_parameter_file
-from nodes.local_host import LocalHost, RawMessage
-from nodes.recorder import RecorderSink
-from nodes.replay import replay_source
+from tactile_field_ros.jobs.capture import record_stream
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters.recording.reader import open_recording
+from tactile_field_ros.nodes.component import Component, In, Out, param, params_from_mapping
+from tactile_field_ros.nodes.graph import load_parameter_file
+from tactile_field_ros.nodes.local_host import LocalHost, RawMessage
+from tactile_field_ros.nodes.recorder import RecorderSink
+from tactile_field_ros.nodes.replay import replay_source
 from tactile_field_ros.types import ImageFrame, PressureMap, ValidationError
 
 

@@ -17,11 +17,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from msg_adapters.recording.reader import McapRecording
-from nodes.capture import record_stream
-from nodes.cli._errors import EXIT_FAILURE
-from nodes.local_host import LocalHost
-from nodes.recorder import RecorderSink
+from tactile_field_ros.cli._errors import EXIT_FAILURE
+from tactile_field_ros.jobs.capture import record_stream
+from tactile_field_ros.msg_adapters.recording.reader import McapRecording
+from tactile_field_ros.nodes.local_host import LocalHost
+from tactile_field_ros.nodes.recorder import RecorderSink
 from tactile_field_ros.types import PressureMap
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
@@ -95,8 +95,8 @@ def test_a_full_disk_when_the_recording_closes_is_one_line_not_a_bug(tmp_path) -
     params = tmp_path / "planner.yaml"
     params.write_text("planner:\n  ros__parameters:\n    tau: 0.1\n")
     out = tmp_path / "out.mcap"
-    proc = subprocess.run([sys.executable, "-m", "nodes.cli", "replay", str(source), "--params", str(params),
-                           "--record", str(out), "--quiet"],
+    proc = subprocess.run([sys.executable, "-m", "tactile_field_ros.cli", "replay", str(source),
+                           "--params", str(params), "--record", str(out), "--quiet"],
                           capture_output=True, text=True, timeout=120, cwd=REPO_ROOT, preexec_fn=_small_file_limit)
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == EXIT_FAILURE, proc.stderr[-3000:]

@@ -12,13 +12,13 @@ from pathlib import Path
 import pytest
 import torch
 
-from nodes.cli import main as cli_main
-from nodes.field_predictor import FieldPredictorNode, PredictorParams
+from tactile_field_ros.cli import main as cli_main
 from tactile_field_ros.model.checkpoint import load_checkpoint, load_optimizer_state, save_checkpoint
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.device import available_devices, resolve_device
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.training import train
+from tactile_field_ros.nodes.field_predictor import FieldPredictorNode, PredictorParams
 from tactile_field_ros.types import ValidationError
 
 MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,

@@ -7,11 +7,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from msg_adapters import registry
-from nodes.local_host import LocalHost, RawMessage
-from nodes.planner import PlannerNode, PlannerParams
-from nodes.tactile_fusion import MAX_PENDING_FRAMES, FusionParams, TactileFusionNode
 from tactile_field_ros.geometry import Pose
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.nodes.local_host import LocalHost, RawMessage
+from tactile_field_ros.nodes.planner import PlannerNode, PlannerParams
+from tactile_field_ros.nodes.tactile_fusion import MAX_PENDING_FRAMES, FusionParams, TactileFusionNode
 from tactile_field_ros.planning.scenes import synthetic_field
 from tactile_field_ros.types import PlannedPath, PoseSample, SuperlevelSet, TactileCloud, ValidationError, VoxelGrid
 

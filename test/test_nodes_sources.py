@@ -8,11 +8,11 @@ import cv2
 import numpy as np
 import pytest
 
-from nodes.camera import CameraNode, CameraParams
-from nodes.gelsight import GelSightNode, GelSightParams
-from nodes.local_host import LocalHost
-from nodes.rclpy_host import QOS_SETTINGS, parameter_descriptors
-from nodes.tactile_fusion import FusionParams
+from tactile_field_ros.nodes.camera import CameraNode, CameraParams
+from tactile_field_ros.nodes.gelsight import GelSightNode, GelSightParams
+from tactile_field_ros.nodes.local_host import LocalHost
+from tactile_field_ros.nodes.rclpy_host import QOS_SETTINGS, parameter_descriptors
+from tactile_field_ros.nodes.tactile_fusion import FusionParams
 from tactile_field_ros.types import CameraIntrinsics, ImageFrame, PoseSample, ValidationError
 
 

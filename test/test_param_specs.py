@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import pytest
 
-from nodes.component import param
-from nodes.param_specs import (
+from tactile_field_ros.nodes.component import param
+from tactile_field_ros.nodes.param_specs import (
     DOUBLE,
     DOUBLE_ARRAY,
     INT64_MAX,

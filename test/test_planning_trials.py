@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from nodes.cli import main as cli_main
+from tactile_field_ros.cli import main as cli_main
 from tactile_field_ros.field_io import save_field
 from tactile_field_ros.planning.plan_eval import format_table2
 from tactile_field_ros.planning.scenes import occupancy_baseline, synthetic_field

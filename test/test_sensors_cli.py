@@ -9,8 +9,8 @@ import json
 import numpy as np
 import pytest
 
-from nodes.cli import main
-from nodes.cli._gelsight_io import read_frames, recording_metadata
+from tactile_field_ros.cli import main
+from tactile_field_ros.jobs.gelsight_frames import read_frames, recording_metadata
 from tactile_field_ros.sensors.calibration import GelSightCalibration
 from tactile_field_ros.sensors.calibration_data import METADATA_KEY
 from tactile_field_ros.sensors.classical import ClassicalPressureEstimator
@@ -69,7 +69,7 @@ def ball_frames():
 
 
 def _session_recording(path, ball_frames, **meta_changes):
-    from nodes.capture import record_stream
+    from tactile_field_ros.jobs.capture import record_stream
     from tactile_field_ros.sensors.calibration_data import calibration_stream
 
     frames, meta = ball_frames

@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-cli = pytest.importorskip("nodes.cli")
+cli = pytest.importorskip("tactile_field_ros.cli")
 
 
 def test_synth_help_lists_its_options(capsys):
@@ -68,13 +68,13 @@ def test_synth_streams_a_billion_objects_one_at_a_time(tmp_path):
     import time
     from pathlib import Path
 
-    from msg_adapters.recording.reader import open_recording
+    from tactile_field_ros.msg_adapters.recording.reader import open_recording
 
     repo = Path(__file__).resolve().parents[1]
     out = tmp_path / "out"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "nodes.cli", "synth", "--objects", "1000000000", "--out", str(out), "--views", "2",
-         "--gelsight-frames", "22", "--width", "32", "--height", "24", "--quiet"],
+        [sys.executable, "-m", "tactile_field_ros.cli", "synth", "--objects", "1000000000", "--out", str(out),
+         "--views", "2", "--gelsight-frames", "22", "--width", "32", "--height", "24", "--quiet"],
         cwd=repo, env={**os.environ, "PYTHONPATH": str(repo)}, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         text=True)
     try:

@@ -125,7 +125,7 @@ def session_metadata(cfg: BallPressConfig, frames: list[BallPressFrame], p_max_p
 
 
 def calibration_stream(frames: list[BallPressFrame]) -> Iterator[tuple[str, int, object]]:
-    """(topic, stamp, core message) items for recording the session with ``nodes.capture.record_stream``."""
+    """(topic, stamp, core message) items for recording the session with ``jobs.capture.record_stream``."""
     for f in frames:
         yield IMAGE_TOPIC, f.stamp, ImageFrame(f.stamp, mini.SKIN_FRAME, "rgb8", f.image)
         yield TRUTH_TOPIC, f.stamp, PressureMap(f.stamp, mini.SKIN_FRAME, f.truth)

@@ -26,15 +26,15 @@ from launch import LaunchDescription
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 
-from msg_adapters import registry
-from msg_adapters.recording.reader import open_recording
-from msg_adapters.typestore import msg_class
-from nodes.camera import CameraNode
-from nodes.fuse import recording_metadata
-from nodes.gelsight import GelSightNode
-from nodes.mocap_relay import MocapRelayNode
-from nodes.rclpy_host import qos_profile
-from nodes.tactile_fusion import TactileFusionNode
+from tactile_field_ros.jobs.fuse import recording_metadata
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters.recording.reader import open_recording
+from tactile_field_ros.msg_adapters.typestore import msg_class
+from tactile_field_ros.nodes.camera import CameraNode
+from tactile_field_ros.nodes.gelsight import GelSightNode
+from tactile_field_ros.nodes.mocap_relay import MocapRelayNode
+from tactile_field_ros.nodes.rclpy_host import qos_profile
+from tactile_field_ros.nodes.tactile_fusion import TactileFusionNode
 from tactile_field_ros.sensors.natnet import NatNetFrame, NatNetRigidBody, encode_frame_of_data
 from tactile_field_ros.types import PoseSample, TactileCloud
 

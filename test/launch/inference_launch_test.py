@@ -22,11 +22,11 @@ from launch import LaunchDescription
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 
-from msg_adapters import registry
-from msg_adapters.typestore import msg_class
-from nodes.field_predictor import FieldPredictorNode
-from nodes.planner import PlannerNode
-from nodes.rclpy_host import qos_profile
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters.typestore import msg_class
+from tactile_field_ros.nodes.field_predictor import FieldPredictorNode
+from tactile_field_ros.nodes.planner import PlannerNode
+from tactile_field_ros.nodes.rclpy_host import qos_profile
 from tactile_field_ros.types import PlannedPath, VoxelGrid
 
 #: torch start-up and one prediction on a loaded 2-core machine, then planning.

@@ -20,10 +20,10 @@ from launch import LaunchDescription
 from launch_ros.actions import Node
 from rcl_interfaces.srv import DescribeParameters
 
-from msg_adapters import registry
-from msg_adapters.typestore import msg_class
-from nodes.planner import PlannerNode
-from nodes.rclpy_host import qos_profile
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters.typestore import msg_class
+from tactile_field_ros.nodes.planner import PlannerNode
+from tactile_field_ros.nodes.rclpy_host import qos_profile
 from tactile_field_ros.types import PlannedPath, VoxelGrid
 
 TAU = 0.09

@@ -23,10 +23,10 @@ from launch import LaunchDescription
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 
-from msg_adapters import registry
-from msg_adapters.typestore import msg_class
-from nodes.rclpy_host import qos_profile
-from nodes.tactile_fusion import TactileFusionNode
+from tactile_field_ros.msg_adapters import registry
+from tactile_field_ros.msg_adapters.typestore import msg_class
+from tactile_field_ros.nodes.rclpy_host import qos_profile
+from tactile_field_ros.nodes.tactile_fusion import TactileFusionNode
 from tactile_field_ros.types import VoxelGrid
 
 INPUTS = Path(os.environ.get("TACTILE_LAUNCH_INPUTS", "."))
