@@ -2,31 +2,18 @@
 # SPDX-License-Identifier: Apache-2.0
 """``tactile-field synth``: generate synthetic objects and record a capture of each as MCAP.
 
-Objects are built, recorded and let go one at a time, so ``--objects 1000000000`` writes its first
-recording at once and holds one object's capture in memory, however many follow.
+Thin: the recording loop is :func:`tactile_field_ros.jobs.synth_captures.record_captures` (one object at a
+time, so ``--objects 1000000000`` writes its first recording at once).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
-from tqdm import tqdm
-
-from tactile_field_ros.jobs.outputs import atomic_output, check_output_dir
-from tactile_field_ros.synth.capture import (
-    MAX_GELSIGHT_FRAMES,
-    MAX_IMAGE_SIDE,
-    MAX_VIEWS,
-    CaptureConfig,
-    plan_capture,
-)
-from tactile_field_ros.synth.objects import iter_objects
-
-#: The contact sheet shows the first objects only: a row per object of a thousand-object run is no sheet.
-CONTACT_SHEET_ROWS = 24
+from tactile_field_ros.jobs.synth_captures import CONTACT_SHEET_ROWS
+from tactile_field_ros.synth.capture import MAX_GELSIGHT_FRAMES, MAX_IMAGE_SIDE, MAX_VIEWS, CaptureConfig
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -61,33 +48,29 @@ def _config(args: argparse.Namespace) -> CaptureConfig:
 
 def run(args: argparse.Namespace) -> int:
     """Plan, record and summarise each object's capture, one object at a time; returns the exit status."""
-    from tactile_field_ros.jobs.capture import record_stream
-    from tactile_field_ros.synth.capture import capture_events
+    from tqdm import tqdm
+
+    from tactile_field_ros.jobs.synth_captures import message_count, record_captures
+    from tactile_field_ros.synth.objects import iter_objects
 
     base = _config(args)
-    out = check_output_dir(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    rows = []
-    for index, obj in enumerate(iter_objects(args.objects, args.kind, args.seed)):
-        path = out / f"{obj.name}.mcap"
-        if path.exists() and not args.overwrite:
-            raise FileExistsError(f"{path} exists (pass --overwrite to replace it)")
-        plan = plan_capture(obj, replace(base, seed=args.seed + index))
-        total = 2 * len(plan.view_poses) + 2 * plan.gelsight_frame_count + int(plan.mocap.valid.sum())
-        with tqdm(total=total, desc=f"{obj.name} ({index + 1}/{args.objects})", unit="msg",
-                  disable=args.quiet) as bar, atomic_output(path) as partial:
-            record_stream(capture_events(plan), partial, plan.metadata(), overwrite=True, progress=bar.update)
-        with atomic_output(out / f"{obj.name}.json") as partial:
-            partial.write_text(json.dumps(plan.metadata(), indent=2, sort_keys=True))
-        print(f"wrote {path}", flush=True)
-        if not args.no_sheet and len(rows) < CONTACT_SHEET_ROWS:
-            from tactile_field_ros.synth.contact_sheet import sheet_row
+    bars: list[tqdm] = []
 
-            rows.append(sheet_row(plan))
-    if rows:
-        from tactile_field_ros.synth.contact_sheet import draw_contact_sheet
+    def started(index: int, obj: Any, plan: Any) -> Any:
+        for bar in bars:
+            bar.close()
+        bars[:] = [tqdm(total=message_count(plan), desc=f"{obj.name} ({index + 1}/{args.objects})", unit="msg",
+                        disable=args.quiet)]
+        return bars[0].update
 
-        with atomic_output(out / "contact_sheet.png") as partial:
-            draw_contact_sheet(rows, partial)
-        print(f"wrote {out / 'contact_sheet.png'}")
+    try:
+        for path in record_captures(iter_objects(args.objects, args.kind, args.seed), args.out, base,
+                                    overwrite=args.overwrite, contact_sheet=not args.no_sheet, on_object=started):
+            bars[0].close()
+            print(f"wrote {path}", flush=True)
+    finally:
+        for bar in bars:
+            bar.close()
+    if not args.no_sheet:
+        print(f"wrote {Path(args.out) / 'contact_sheet.png'}")
     return 0

@@ -10,7 +10,6 @@ and ``gelsight/pressure_truth`` (``--recordings``). Writes ``OUT.safetensors`` a
 from __future__ import annotations
 
 import argparse
-import os
 import shlex
 import sys
 from pathlib import Path
@@ -86,31 +85,19 @@ def run(args: argparse.Namespace) -> int:
     import torch
     from tqdm import tqdm
 
-    from tactile_field_ros.jobs.outputs import atomic_output, check_output_file
-    from tactile_field_ros.sensors.learned import TrainSettings, config_path, save_model, train_unet
-    from tactile_field_ros.sensors.sim_data import PressurePairs, simulated_pairs
+    from tactile_field_ros.jobs.outputs import check_output_file
+    from tactile_field_ros.jobs.train_pressure import train_pressure_estimator, training_pairs
+    from tactile_field_ros.sensors.learned import TrainSettings, config_path
 
     _check_options(args)
     check_output_file(args.out)
     check_output_file(config_path(args.out))
-    if args.out.suffix != ".safetensors":  # save_model's rule, checked before the training rather than after
+    if args.out.suffix != ".safetensors":  # refused before the simulation rather than after the training
         raise ValueError(f"--out {args.out}: use the .safetensors suffix")
     if args.threads:
         torch.set_num_threads(args.threads)
-    parts = []
-    if args.objects:
-        with tqdm(total=args.objects, desc="simulating presses", unit="object") as bar:
-            parts.append(simulated_pairs(args.objects, args.frames_per_object, args.seed, progress=bar.update))
-    if args.recordings:
-        from tactile_field_ros.jobs.gelsight_frames import read_frames
-
-        for rec in args.recordings:
-            stamps, frames, truth = read_frames(rec, "gelsight/image_raw", "gelsight/pressure_truth")
-            keep = [i for i, s in enumerate(stamps) if s in truth]
-            if not keep:
-                raise ValueError(f"{rec}: no frame has a pressure truth message with the same stamp")
-            parts.append(PressurePairs(frames[keep], np.stack([truth[stamps[i]] for i in keep]), [rec] * len(keep)))
-    pairs = PressurePairs.concat(parts)
+    with tqdm(total=args.objects, desc="simulating presses", unit="object", disable=not args.objects) as bar:
+        pairs = training_pairs(args.objects, args.frames_per_object, args.seed, args.recordings, progress=bar.update)
     settings = TrainSettings(steps=args.steps, batch_size=args.batch_size, lr=args.lr, seed=args.seed,
                              max_seconds=None if args.max_minutes is None else 60.0 * args.max_minutes,
                              channels=tuple(args.channels), input_shrink=args.input_shrink)
@@ -119,13 +106,8 @@ def run(args: argparse.Namespace) -> int:
             bar.update(1)
             bar.set_postfix(loss=f"{loss:.4f}")
 
-        model, cfg, losses = train_unet(pairs.images, pairs.truth, settings, progress=tick)
-    cfg.training["command"] = "tactile-field " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    cfg.training["objects"] = sorted(set(pairs.source))
-    with atomic_output(args.out) as partial, atomic_output(config_path(args.out)) as partial_config:
-        save_model(model, cfg, partial)
-        os.replace(config_path(partial), partial_config)
-    path = args.out
+        losses = train_pressure_estimator(pairs, args.out, settings, progress=tick,
+                                          command="tactile-field " + " ".join(shlex.quote(a) for a in sys.argv[1:]))
     print(f"trained {len(losses)} steps on {len(pairs)} frames; loss {losses[0]:.4f} -> "
-          f"{np.mean(losses[-20:]):.4f}; wrote {path}")
+          f"{np.mean(losses[-20:]):.4f}; wrote {args.out}")
     return 0
