@@ -126,7 +126,7 @@ def test_assembling_one_recording_at_a_time_writes_the_same_dataset(captures, tm
     assemble_dataset(samples, tmp_path / "parts", params, extra={"gelsight_frames": 300})
     whole, parts = read_manifest(tmp_path / "whole"), read_manifest(tmp_path / "parts")
     assert parts["objects"] == whole["objects"] and parts["extra"]["gelsight_frames"] == 300
-    assert parts["extra"]["split_counts"] == whole["extra"]["split_counts"] == {"train": 2, "test": 1}
+    assert parts["extra"]["split_counts"] == whole["extra"]["split_counts"] == {"train": 2, "validation": 0, "test": 1}
     for entry in whole["objects"]:
         a, b = load_object(tmp_path / "whole", entry), load_object(tmp_path / "parts", entry)
         assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)

@@ -123,3 +123,25 @@ def test_loader_cameras_reproduce_the_images_silhouettes(tmp_path):
         seen = item["view_images"][j].min(0).values < 0.99
         inter, union = (rendered & seen).sum().item(), (rendered | seen).sum().item()
         assert union > 20 and inter / union > 0.9, (j, inter, union)
+
+
+def test_part_labels_and_the_validation_split_round_trip(tmp_path):
+    import dataclasses
+
+    from tactile_field_ros.model.dataset import load_object
+
+    a, b = toy_object_samples(2, views=2, image_size=8, grid=(4, 4, 4))
+    labels = np.where(a.field > 0, 1, -1).astype(np.int64)
+    samples = [dataclasses.replace(a, split="validation", part_labels=labels), dataclasses.replace(b, split="test")]
+    write_dataset(tmp_path, samples, progress=False)
+    manifest = read_manifest(tmp_path)
+    first, second = manifest["objects"]
+    assert first["part_labels"] is True and "part_labels" not in second
+    got = load_object(tmp_path, first)["part_labels"]
+    assert got.dtype == np.int16 and np.array_equal(got, labels)
+    assert "part_labels" not in load_object(tmp_path, second)
+    assert len(TactileFieldDataset(tmp_path, "validation", side_views=1)) == 2  # one object x two views
+    with pytest.raises(ValidationError, match="part_labels"):
+        dataclasses.replace(a, part_labels=labels[:, :, :2])
+    with pytest.raises(ValidationError, match="part_labels"):
+        dataclasses.replace(a, part_labels=labels - 5)

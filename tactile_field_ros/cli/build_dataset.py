@@ -38,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     from tactile_field_ros.cli._args import check_grid_option
     from tactile_field_ros.jobs.dataset_builder import BuildParams, build_dataset
     from tactile_field_ros.jobs.outputs import check_output_dir
+    from tactile_field_ros.model.dataset import SPLITS
     from tactile_field_ros.sensors.calibration import GelSightCalibration
     from tactile_field_ros.synth.capture import MAX_IMAGE_SIDE, MAX_VIEWS
     from tactile_field_ros.validation import ValidationError
@@ -54,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
                          background=args.background)
     manifest_path = build_dataset(args.recordings, args.out, params, progress=not args.quiet)
     manifest = json.loads(manifest_path.read_text())
-    counts = {s: sum(1 for o in manifest["objects"] if o["split"] == s) for s in ("train", "test")}
+    counts = {s: sum(1 for o in manifest["objects"] if o["split"] == s) for s in SPLITS}
     print(f"{len(manifest['objects'])} objects ({counts['train']} train / {counts['test']} test), "
           f"{manifest['views']} views of {manifest['image_size'][0]}x{manifest['image_size'][1]}, "
           f"grid {'x'.join(map(str, manifest['grid_shape']))}, {len(manifest['shards'])} shards")

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from tactile_field_ros.model.dataset import ObjectSample, write_dataset
+from tactile_field_ros.model.dataset import SPLITS, ObjectSample, write_dataset
 from tactile_field_ros.types import ValidationError
 
 log = logging.getLogger(__name__)
@@ -231,6 +231,6 @@ def assemble_dataset(samples: list[ObjectSample], out_dir: str | os.PathLike[str
     info = {"builder": "tactile_field_ros.jobs.dataset_builder", "views_source": samples[0].metadata["views_source"],
             "params": {k: getattr(params, k) for k in ("views", "image_size", "grid_size", "test_objects", "seed",
                                                        "background")},
-            "split_counts": {s: sum(1 for v in splits.values() if v == s) for s in ("train", "test")},
+            "split_counts": {s: sum(1 for v in splits.values() if v == s) for s in SPLITS},
             "skipped": skipped, **(extra or {})}
     return write_dataset(out_dir, samples, field_dtype=params.field_dtype, extra=info, progress=False)

@@ -6,8 +6,10 @@ Per object a shard holds ``<id>/images`` (V, 3, H, W) uint8, ``<id>/cameras`` (V
 camera feature of each view, in the *object* frame, un-normalized), ``<id>/c2w`` (V, 4, 4) float32 OpenCV
 camera-to-object poses, ``<id>/intrinsics`` (V, 3, 3) float32 pixel intrinsics and ``<id>/field`` (D, H, W)
 float16/float32, the ground-truth tactile field in the object's normalized [-1, 1]^3 frame (grid convention
-of ``voxel_sampling.grid_points``). Source-view normalization (``camera.py``) happens in the loader, because
-every view serves as a source in turn.
+of ``voxel_sampling.grid_points``), and, where the builder knows the object's parts (the synthetic world),
+``<id>/part_labels`` (D, H, W) int16: the part each voxel lies in (-1 outside), so evaluation can score
+the level read per part (the manifest entry says ``"part_labels": true``). Source-view normalization
+(``camera.py``) happens in the loader, because every view serves as a source in turn.
 """
 
 from __future__ import annotations
@@ -36,7 +38,8 @@ from tactile_field_ros.validation import json_object
 FORMAT = "tactile_field_ros.dataset"
 VERSION = 1
 _ID_RE = re.compile(r"^[A-Za-z0-9_.\-]+$")
-SPLITS = ("train", "test")
+#: "validation" is where recipes are chosen; "test" (the held-out objects) is scored once per shipped model.
+SPLITS = ("train", "validation", "test")
 
 
 @dataclass
@@ -51,6 +54,7 @@ class ObjectSample:
     intrinsics: np.ndarray  # (V, 3, 3) pixel intrinsics of the images
     field: np.ndarray  # (D, H, W) ground-truth tactile field S
     metadata: dict[str, Any] = field(default_factory=dict)
+    part_labels: np.ndarray | None = None  # (D, H, W) part index of each voxel, -1 outside; None: unknown
 
     def __post_init__(self) -> None:
         if not isinstance(self.object_id, str) or not _ID_RE.match(self.object_id):
@@ -77,6 +81,13 @@ class ObjectSample:
                 raise ValidationError(f"{self.object_id}: {name} contains NaN or inf")
         if np.linalg.norm(c2w[:, :3, 3], axis=-1).min() < 1e-6:
             raise ValidationError(f"{self.object_id}: c2w: a camera sits at the object origin")
+        if self.part_labels is not None:
+            labels = np.asarray(self.part_labels)
+            if labels.shape != f.shape or not np.issubdtype(labels.dtype, np.integer) or labels.min() < -1 \
+                    or labels.max() > np.iinfo(np.int16).max:
+                raise ValidationError(f"{self.object_id}: part_labels must be integers >= -1 of the field's shape "
+                                      f"{f.shape}, got {labels.shape} {labels.dtype}")
+            self.part_labels = labels.astype(np.int16)
         self.images, self.c2w, self.intrinsics, self.field = img, c2w, k, f
 
 
@@ -120,8 +131,12 @@ def write_dataset(out_dir: str | os.PathLike[str], samples: Iterable[ObjectSampl
         pending[f"{s.object_id}/c2w"] = np.ascontiguousarray(s.c2w, dtype=np.float32)
         pending[f"{s.object_id}/intrinsics"] = np.ascontiguousarray(s.intrinsics, dtype=np.float32)
         pending[f"{s.object_id}/field"] = np.ascontiguousarray(s.field, dtype=field_dtype)
-        objects.append({"id": s.object_id, "kind": s.kind, "split": s.split, "shard": _shard_name(len(shards)),
-                        "metadata": s.metadata})
+        entry = {"id": s.object_id, "kind": s.kind, "split": s.split, "shard": _shard_name(len(shards)),
+                 "metadata": s.metadata}
+        if s.part_labels is not None:
+            pending[f"{s.object_id}/part_labels"] = np.ascontiguousarray(s.part_labels, dtype=np.int16)
+            entry["part_labels"] = True
+        objects.append(entry)
         if len(objects) % objects_per_shard == 0:
             flush()
     flush()
@@ -191,17 +206,22 @@ def _check_manifest_layout(path: Path, manifest: dict[str, Any]) -> None:
 
 
 def load_object(root: str | os.PathLike[str], entry: dict[str, Any]) -> dict[str, np.ndarray]:
-    """All arrays of one manifest object entry."""
+    """All arrays of one manifest object entry (``part_labels`` too when the entry has them)."""
     shard = Path(root) / entry["shard"]
     if not shard.is_file():
         raise ValidationError(f"dataset {root}: shard {entry['shard']} of object {entry['id']} is missing")
     out = {}
+    names = ("images", "cameras", "c2w", "intrinsics", "field") + (("part_labels",) if entry.get("part_labels") else ())
     with safe_open(str(shard), framework="np") as f:
-        for name in ("images", "cameras", "c2w", "intrinsics", "field"):
+        for name in names:
             key = f"{entry['id']}/{name}"
             if key not in f.keys():
                 raise ValidationError(f"{shard}: missing tensor {key}")
             out[name] = f.get_tensor(key)
+    labels = out.get("part_labels")
+    if labels is not None and (labels.shape != out["field"].shape or not np.issubdtype(labels.dtype, np.integer)):
+        raise ValidationError(f"{shard}: {entry['id']}/part_labels is {labels.shape} {labels.dtype}, expected "
+                              f"integers of the field's shape {out['field'].shape}")
     return out
 
 
