@@ -171,6 +171,8 @@ def test_every_template_and_population_member_is_a_valid_object(members):
             _check_valid(obj)
             assert obj.name.startswith(f"{split}-") and obj.metadata()["split"] == split
             assert obj.name == member_recipe(split, objs.index(obj)).name
+            if split != "test":
+                assert not any(in_reserved_band(p.material.stiffness) for p in obj.parts), obj.name
 
 
 def test_train_population_is_varied():

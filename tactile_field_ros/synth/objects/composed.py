@@ -242,7 +242,7 @@ def _side_handles(rng: np.random.Generator, r: float, h: float, count: int, mat:
     parts = []
     for i in range(count):
         turn = rotation_z(np.pi * i) @ HANDLE_X
-        loop = ArcTorus(h * uniform(rng, 0.2, 0.3), uniform(rng, 0.003, 0.006), uniform(rng, 1.3, 1.6))
+        loop = ArcTorus(h * uniform(rng, 0.2, 0.3), uniform(rng, 0.002, 0.006), uniform(rng, 1.3, 1.6))
         parts.append(Part(f"handle_{i}", "handle", Placed(loop, rotation_z(np.pi * i) @ [r, 0.0, h * 0.55], turn), mat))
     return parts
 
@@ -254,7 +254,7 @@ def open_container(rng: np.random.Generator) -> tuple[list[Part], str]:
     body, shape = _round_body(rng, r, h)
     parts = [Part("body", "body", body, body_mat)]
     if rng.uniform() < 0.8:
-        parts.append(Part("rim", "rim", Placed(Torus(r, uniform(rng, 0.002, 0.005)), (0.0, 0.0, h)),
+        parts.append(Part("rim", "rim", Placed(Torus(r, uniform(rng, 0.0015, 0.005)), (0.0, 0.0, h)),
                           body_mat if rng.uniform() < 0.5 else _light_material(rng, "rim")))
     parts += _side_handles(rng, r, h, int(rng.integers(0, 3)), _light_material(rng, "handle", ("hard_plastic", "rigid",
                                                                                                 "wood")))

@@ -102,11 +102,14 @@ def jitter_materials(parts: list[Part], rng: np.random.Generator, policy: Stiffn
 
 
 def draw_mass_friction(kind: str, rng: np.random.Generator) -> tuple[float, float]:
-    """Mass (kg, log-uniform) and friction (uniform) anywhere in the kind's plausible range."""
+    """Mass and friction (both uniform) anywhere in the kind's plausible range.
+
+    Uniform, not log-uniform, in mass: a log-uniform light mass would put most friction caps under
+    1 N, where every part of a light object reads below ~0.3, and leave the upper levels untrained.
+    """
     if kind == "plant":
         return PLANT_MASS_KG, PLANT_FRICTION
-    m_lo, m_hi = MASS_KG[kind]
-    return float(np.exp(rng.uniform(np.log(m_lo), np.log(m_hi)))), float(rng.uniform(*FRICTION[kind]))
+    return float(rng.uniform(*MASS_KG[kind])), float(rng.uniform(*FRICTION[kind]))
 
 
 def jitter_mass_friction(kind: str, mass: float, rng: np.random.Generator) -> tuple[float, float]:
