@@ -105,27 +105,33 @@ def resize_views(images: np.ndarray, intrinsics: np.ndarray, size: int) -> tuple
 
 def rendered_views(meta: dict[str, Any], transform: Any, count: int, size: int, seed: int,
                    background: str = "white") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``count`` evaluation-protocol renders of a synthetic recording's object: images, c2w (unit frame), K.
-
-    ``background="white"`` paints every pixel off the object white: the segmented input LRM-family models
-    take (OpenLRM removes the background first) and what their white-background photometric loss expects.
-    """
+    """``count`` evaluation-protocol renders of a synthetic recording's object: images, c2w (unit frame), K."""
     from tactile_field_ros.geometry import Pose
-    from tactile_field_ros.synth.camera_sweep import evaluation_views
-    from tactile_field_ros.synth.objects import make_object
-    from tactile_field_ros.synth.render import d435_intrinsics, render_view
+    from tactile_field_ros.synth.rebuild import object_from_metadata
 
     for key in ("kind", "seed", "design", "object_pose_world"):
         if key not in meta:
             raise ValidationError(f"recording metadata: missing {key!r}; --views needs a synthetic recording "
                                   "(real captures: leave --views out to use their own images)")
-    obj = make_object(meta["kind"], int(meta["seed"]), meta["design"])
     place = meta["object_pose_world"]
     object_in_world = Pose(np.asarray(place["position"], float), np.asarray(place["orientation_xyzw"], float))
+    return object_views(object_from_metadata(meta), object_in_world, transform, count, size, seed, background)
+
+
+def object_views(obj: Any, object_in_world: Any, transform: Any, count: int, size: int, seed: int,
+                 background: str = "white") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``count`` evaluation-protocol renders of a synthetic object: images, c2w (field's unit frame), K.
+
+    ``background="white"`` paints every pixel off the object white: the segmented input LRM-family models
+    take (OpenLRM removes the background first) and what their white-background photometric loss expects.
+    """
+    from tactile_field_ros.synth.camera_sweep import evaluation_views
+    from tactile_field_ros.synth.render import d435_intrinsics, render_view
+
     intr = d435_intrinsics(size, size)
     images, poses = [], []
     for i, cam in enumerate(evaluation_views(obj, object_in_world, intr, count)):
-        res = render_view(obj, intr, cam, object_in_world, rng=np.random.default_rng([seed, int(meta["seed"]), i]))
+        res = render_view(obj, intr, cam, object_in_world, rng=np.random.default_rng([seed, int(obj.seed), i]))
         rgb = np.array(res.rgb, dtype=np.uint8, copy=True)
         if background == "white":
             rgb[~res.silhouette.astype(bool)] = 255

@@ -53,9 +53,9 @@ def synthetic_density(meta: dict[str, Any], grid_size: int) -> tuple[Any, tuple[
     """
     if meta.get("world") != "tactile_field_ros.synth":
         raise ValidationError("recording: not from the synthetic world; give a density grid file (--density)")
-    from tactile_field_ros.synth.objects import make_object
+    from tactile_field_ros.synth.rebuild import object_from_metadata
 
-    obj = make_object(meta["kind"], int(meta["seed"]), meta.get("design"))
+    obj = object_from_metadata(meta)
     lo, hi = np.asarray(meta["bbox_min_m"], float), np.asarray(meta["bbox_max_m"], float)
     voxel = 2.0 / unit_cube_transform(lo, hi).scale / grid_size
     reach = 0.5 * np.sqrt(3.0) * voxel

@@ -121,7 +121,18 @@ def member_recipe(split: str, index: int, seed: int = 0) -> MemberRecipe:
 
 def build_member(split: str, index: int, seed: int = 0) -> PopulationObject:
     """Object ``index`` of the split's population for ``seed`` (what :func:`population` yields)."""
-    r = member_recipe(split, index, seed)
+    return build_from_recipe(member_recipe(split, index, seed))
+
+
+def build_from_recipe(r: MemberRecipe) -> PopulationObject:
+    """The object a recipe describes; what a recording's metadata (split, kind, recipe, design, seed) rebuilds."""
+    _check_split(r.split)
+    if r.kind not in KINDS or r.recipe not in ("template", "design"):
+        raise ValueError(f"recipe: unknown kind {r.kind!r} or recipe {r.recipe!r}")
+    designs, templates = split_recipes(r.split, r.kind)
+    if r.design not in (templates if r.recipe == "template" else designs):
+        raise ValueError(f"recipe: {r.recipe} {r.design!r} is not one the {r.split} split draws {r.kind} objects from")
+    split = r.split
     policy = stiffness_policy(split)
     if r.recipe == "template":
         parts, description, mass, friction = composed_parts(r.kind, r.design, r.seed, policy)

@@ -1,0 +1,208 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""The learnability ladder, rungs 2 and 3: the training split, then held-out objects against the number trained on.
+
+Rung 2 asks whether the network fits its own training split (every training object, all its views as
+sources): the tau-averaged IoU over ``EVAL_TAUS`` on the training objects (goal >= 0.35) and Spearman's
+rank correlation between the predicted and the true mean level of every touched part (goal >= 0.8; see
+``evaluation.part_levels``). Rung 3 asks the same of objects never trained on, as a function of how many
+objects were trained on (a learning curve): the validation objects (training designs, new seeds) and the
+test objects (held-out designs and a reserved stiffness band).
+
+Data: the per-object samples of ``jobs.synthetic_dataset`` (``tactile-field build-dataset --population``),
+from which one dataset per training-set size is assembled (the first N training objects; validation and
+test are the same for every size). One model per size, trained with the same recipe and the same number
+of optimizer steps (the best rung-1 recipe: 64^2 triplanes, the soft IoU over the evaluation taus, 4x the
+voxel samples), resumable: an interrupted run continues from its last checkpoint, and scores are cached.
+Each model is scored once on each split; recipes are chosen on validation, never on test.
+
+Scoring views: the source views ``--score-views`` of each object (train: the first ``--train-objects-scored``
+objects), predicted as ``tactile-field evaluate`` does (object-frame grid resampled, ``exact=False``).
+
+Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
+       [--steps 1500] [--out runs/learnability_scale]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
+from tactile_field_ros.evaluation.part_levels import PartLevel, level_rank_correlation, touched_part_levels
+from tactile_field_ros.evaluation.report import EVAL_TAUS
+from tactile_field_ros.jobs.synthetic_dataset import SyntheticDatasetParams, assemble
+from tactile_field_ros.model.checkpoint import load_checkpoint
+from tactile_field_ros.model.dataset import load_object, read_manifest
+from tactile_field_ros.model.losses import CONTACT_EPS
+from tactile_field_ros.model.predict import SourceCamera, predict_field
+from tactile_field_ros.model.training import load_train_config, train
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIGS = REPO / "tactile_field_ros/model/configs"
+GOAL_TRAIN_IOU, GOAL_TRAIN_SPEARMAN, GOAL_HELD_OUT_SPEARMAN = 0.35, 0.8, 0.7
+
+
+def recipe(dataset: Path, out_dir: Path, steps: int) -> dict[str, Any]:
+    """Ours from scratch with rung 1's best changes, ``steps`` optimizer steps (cosine over them)."""
+    ours = load_train_config(CONFIGS / "tiny_tactile.yaml")
+    scratch = load_train_config(CONFIGS / "tiny_photometric_only.yaml")
+    keep = ("mode", "lr", "lr_min", "betas", "loss", "side_views", "patch_size", "render_res_min", "render_res_max",
+            "bg_color", "voxel_samples", "object_fraction", "contact_fraction", "amp", "seed", "batch_size")
+    cfg = {k: getattr(ours, k) for k in keep}
+    cfg.update(model={**(scratch.model if isinstance(scratch.model, dict) else {"preset": scratch.model}),
+                      "triplane_upsample": 4},
+               lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[], init=None)
+    cfg["loss"] = {**cfg["loss"], "taus": list(EVAL_TAUS)}
+    cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
+    cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
+               max_minutes=None, checkpoint_every=1, keep_checkpoints=False, resume=True, device="cpu",
+               num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=False, log_every=20, name="model")
+    return cfg
+
+
+def score_object(model: Any, arrays: dict[str, np.ndarray], views: list[int]) -> tuple[list[dict], list[PartLevel]]:
+    """Per-view tau metrics and the object's touched part levels (averaged over the views)."""
+    gt = arrays["field"].astype(np.float32)
+    h, w = arrays["images"][0].shape[1:]
+    per_view, parts = [], {}
+    for v in views:
+        cam = SourceCamera(arrays["c2w"][v].astype(np.float64), arrays["intrinsics"][v].astype(np.float64), w, h)
+        pred = predict_field(model, arrays["images"][v], cam, gt.shape, exact=False)
+        per_view.append(mean_over_taus(metrics_over_taus(pred, gt, EVAL_TAUS)))
+        if "part_labels" in arrays:
+            for p in touched_part_levels(pred, gt, arrays["part_labels"], CONTACT_EPS):
+                parts.setdefault(p.part, []).append(p)
+    levels = [PartLevel(k, ps[0].true_level, float(np.mean([p.predicted_level for p in ps])), ps[0].voxels)
+              for k, ps in sorted(parts.items())]
+    return per_view, levels
+
+
+def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: int | None) -> dict[str, Any]:
+    """Tau-averaged IoU / Chamfer / F1 over (object, view) pairs and the part-level Spearman of a split."""
+    model, meta = load_checkpoint(stem)
+    entries = [o for o in read_manifest(dataset)["objects"] if o["split"] == split][:limit]
+    rows, levels, by_kind = [], [], {}
+    for entry in entries:
+        per_view, parts = score_object(model, load_object(dataset, entry), views)
+        rows += per_view
+        levels += parts
+        by_kind.setdefault(entry["kind"], []).extend(parts)
+    mean = {k: float(np.mean([r[k] for r in rows])) for k in ("iou", "chamfer", "f1")}
+    return {"objects": len(entries), "views": views, **mean, "parts": len(levels),
+            "spearman": level_rank_correlation(levels),
+            "spearman_by_kind": {k: level_rank_correlation(v) for k, v in sorted(by_kind.items())},
+            "step": int(meta["train_state"]["step"])}
+
+
+def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path, steps: int,
+             score_views: list[int], train_scored: int) -> dict[str, Any]:
+    """Assemble (cached), train (resuming), score each split once; the size's record."""
+    dataset = out / f"dataset_{size}"
+    if not (dataset / "manifest.json").is_file():
+        assemble(samples, dataset, params, train_objects=size)
+    run = out / f"model_{size}"
+    record_path = run / "scores.json"
+    record = json.loads(record_path.read_text()) if record_path.is_file() else {}
+    cfg = recipe(dataset, run, steps)
+    last = run / "checkpoints" / "last.json"
+    done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
+    if done < steps:
+        t0 = time.monotonic()
+        train(cfg)
+        record["train_seconds"] = record.get("train_seconds", 0.0) + time.monotonic() - t0
+        record["load_avg_1min"] = os.getloadavg()[0]
+    stem = run / "model"
+    for split, limit in (("train", train_scored), ("validation", None), ("test", None)):
+        if split not in record.get("scores", {}):
+            record.setdefault("scores", {})[split] = score_split(stem, dataset, split, score_views, limit)
+            run.mkdir(parents=True, exist_ok=True)
+            record_path.write_text(json.dumps(record, indent=2))
+    record["size"] = size
+    record_path.write_text(json.dumps(record, indent=2))
+    return record
+
+
+def plot(records: list[dict[str, Any]], path: Path) -> None:
+    """IoU and part-level Spearman against training objects, per split."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
+    sizes = [r["size"] for r in records]
+    for split, style in (("train", "o-"), ("validation", "s-"), ("test", "^-")):
+        axes[0].plot(sizes, [r["scores"][split]["iou"] for r in records], style, label=split)
+        axes[1].plot(sizes, [r["scores"][split]["spearman"] for r in records], style, label=split)
+    axes[0].axhline(GOAL_TRAIN_IOU, color="grey", ls=":", label="rung-2 goal (train)")
+    axes[1].axhline(GOAL_TRAIN_SPEARMAN, color="grey", ls=":", label="rung-2 goal (train)")
+    axes[1].axhline(GOAL_HELD_OUT_SPEARMAN, color="grey", ls="--", label="held-out target")
+    for ax, name in zip(axes, ("tau-averaged IoU", "Spearman, touched part levels")):
+        ax.set_xscale("log")
+        ax.set_xlabel("training objects")
+        ax.set_title(name)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main() -> None:
+    """Run every size in turn, print the table, write curve.json and curve.png."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--samples", type=Path, required=True, help="jobs.synthetic_dataset output (its samples/)")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[30, 100, 300, 1000])
+    ap.add_argument("--steps", type=int, default=1500, help="optimizer steps per model (same for every size)")
+    ap.add_argument("--score-views", type=int, nargs="+", default=[0, 7], help="source views scored per object")
+    ap.add_argument("--train-objects-scored", type=int, default=48, help="training objects scored (rung 2)")
+    ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
+    args = ap.parse_args()
+    if args.steps < 1 or min(args.sizes) < 1:
+        raise SystemExit("--steps and --sizes must be positive")
+    build = json.loads((args.samples / "build_params.json").read_text())
+    params = SyntheticDatasetParams(**{**build, "calibration": build.get("calibration", "")})
+    args.out.mkdir(parents=True, exist_ok=True)
+    print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, "
+          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
+    records = []
+    for size in sorted(args.sizes):
+        try:
+            records.append(run_size(size, args.samples, params, args.out, args.steps, args.score_views,
+                                    args.train_objects_scored))
+        except ValueError as exc:  # fewer training objects built so far than this size asks
+            print(f"size {size}: not run ({exc})")
+            continue
+        r = records[-1]
+        print(f"size {size}: trained {r.get('train_seconds', 0):.0f} s", flush=True)
+    print(f"\n{'objects':>8s} {'split':10s} {'n':>4s} {'IoU':>6s} {'Chamfer':>8s} {'F1':>6s} {'Spearman':>9s} "
+          f"{'parts':>6s}  by kind")
+    for r in records:
+        for split in ("train", "validation", "test"):
+            s = r["scores"][split]
+            kinds = " ".join(f"{k} {v:.2f}" for k, v in s["spearman_by_kind"].items())
+            print(f"{r['size']:8d} {split:10s} {s['objects']:4d} {s['iou']:6.3f} {s['chamfer']:8.3f} {s['f1']:6.3f} "
+                  f"{s['spearman']:9.3f} {s['parts']:6d}  {kinds}")
+    if records:
+        top = records[-1]["scores"]
+        print(f"\nrung 2 at {records[-1]['size']} objects: train IoU {top['train']['iou']:.3f} "
+              f"({'met' if top['train']['iou'] >= GOAL_TRAIN_IOU else 'NOT met'}, goal {GOAL_TRAIN_IOU}); "
+              f"train Spearman {top['train']['spearman']:.3f} "
+              f"({'met' if top['train']['spearman'] >= GOAL_TRAIN_SPEARMAN else 'NOT met'}, "
+              f"goal {GOAL_TRAIN_SPEARMAN})")
+        print(f"held-out (test) Spearman {top['test']['spearman']:.3f} "
+              f"({'met' if top['test']['spearman'] >= GOAL_HELD_OUT_SPEARMAN else 'NOT met'}, "
+              f"target {GOAL_HELD_OUT_SPEARMAN})")
+        (args.out / "curve.json").write_text(json.dumps(records, indent=2))
+        plot(records, args.out / "curve.png")
+        print(f"wrote {args.out / 'curve.json'} and {args.out / 'curve.png'}")
+
+
+if __name__ == "__main__":
+    main()
