@@ -19,10 +19,14 @@ Figures per object and in total (voxels of the two 100^3 fields, normalized cube
 * seconds (route after the shared plan; plan time reported apart) and bytes written per route
   (full: the MCAP recording + field file; cheap: the field file), and the speed ratio full / cheap.
 
-Per-object results are cached under ``data/cheap_ground_truth/bench/`` (delete a file to redo it); an
-interrupted run resumes. Recordings are deleted once fused (their size is kept).
+Per-object results are cached under ``data/cheap_ground_truth/bench/`` (``<name>.full.json`` for the
+full route, ``<name>.<mode>.json`` per cheap mode; delete a file to redo it); an interrupted run
+resumes, and a second ``--mode`` reuses the full route's fields. Recordings are deleted once fused
+(their size is kept). ``--mode median`` fuses the error model's conditional medians instead of
+seeded draws: no sampling noise of its own.
 
 Run:   nice -n 10 python bench/cheap_ground_truth.py [--objects 12] [--seed 200] [--gelsight-frames 2000]
+                                                  [--mode sampled|median] [--workers 2]
 Model: nice -n 10 python bench/cheap_ground_truth.py --measure-error-model   (re-measures the shipped JSON on
        objects 300..308, disjoint from the bench's 200..211)
 """
@@ -89,41 +93,59 @@ def iou(inter: int, union: int) -> float:
     return 1.0 if union == 0 else inter / union
 
 
-def run_object(job: dict) -> dict:
-    """Both routes on one object's plan; the per-object record (also written to the cache)."""
+FULL_KEYS = ("full_s", "full_record_s", "full_bytes", "full_frames_fused")
+
+
+def full_route(job: dict, plan) -> tuple[dict, np.ndarray]:
+    """The full route's figures and field for one object: cached (``<name>.full.json`` + its field file) or run."""
+    from tactile_field_ros.field_io import load_field
     from tactile_field_ros.jobs.capture import record_stream
     from tactile_field_ros.jobs.fuse import fuse_recording, save_fused_field
 
-    obj = job["obj"]
-    folder = Path(job["folder"])
-    cfg = replace(capture_config(job["frames"]), seed=job["seed"])
-    t0 = time.perf_counter()
-    plan = plan_capture(obj, cfg)
-    t_plan = time.perf_counter() - t0
-
-    rec = folder / "recordings" / f"{obj.name}.mcap"
+    folder, name = Path(job["folder"]), plan.obj.name
+    cache, field_path = folder / "bench" / f"{name}.full.json", folder / "fields" / f"{name}_full.npz"
+    if cache.exists() and field_path.exists():
+        return json.loads(cache.read_text()), np.asarray(load_field(field_path)[0].values)
+    rec = folder / "recordings" / f"{name}.mcap"
     rec.unlink(missing_ok=True)
     t0 = time.perf_counter()
     record_stream(capture_events(plan), rec, plan.metadata(), overwrite=True)
     t_record = time.perf_counter() - t0
     full = fuse_recording(rec, calibration=job["calibration"], grid_size=job["grid"], progress=False)
-    full_path = save_fused_field(full, folder / "fields" / f"{obj.name}_full", picture=False)
-    t_full = time.perf_counter() - t0
-    rec_bytes = rec.stat().st_size
+    full_path = save_fused_field(full, folder / "fields" / f"{name}_full", picture=False)
+    record = {"full_s": time.perf_counter() - t0, "full_record_s": t_record,
+              "full_bytes": rec.stat().st_size + full_path.stat().st_size,
+              "full_frames_fused": full.fusion.frames_fused}
     rec.unlink()
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    cache.write_text(json.dumps(record, indent=1))
+    return record, full.field.grid.values
+
+
+def run_object(job: dict) -> dict:
+    """Both routes on one object's plan; the per-object record (also written to the cache)."""
+    from tactile_field_ros.jobs.fuse import save_fused_field
+
+    obj, mode = job["obj"], job["mode"]
+    folder = Path(job["folder"])
+    cfg = replace(capture_config(job["frames"]), seed=job["seed"])
+    t0 = time.perf_counter()
+    plan = plan_capture(obj, cfg)
+    t_plan = time.perf_counter() - t0
+    full_record, full_values = full_route(job, plan)
 
     t0 = time.perf_counter()
-    cheap = cheap_truth_field(plan, model=load_error_model(job["model"]), seed=job["seed"], grid_size=job["grid"])
-    cheap_path = save_fused_field(cheap, folder / "fields" / f"{obj.name}_cheap", picture=False)
+    seed = job["seed"] if mode == "sampled" else None
+    cheap = cheap_truth_field(plan, model=load_error_model(job["model"]), seed=seed, grid_size=job["grid"])
+    suffix = "_cheap" if mode == "sampled" else f"_cheap_{mode}"
+    cheap_path = save_fused_field(cheap, folder / "fields" / f"{obj.name}{suffix}", picture=False)
     t_cheap = time.perf_counter() - t0
 
-    record = {"name": obj.name, "kind": obj.kind, "seed": job["seed"], "presses": len(plan.presses),
-              "frames": plan.gelsight_frame_count, "plan_s": t_plan, "full_s": t_full, "full_record_s": t_record,
-              "cheap_s": t_cheap, "full_bytes": rec_bytes + full_path.stat().st_size,
-              "cheap_bytes": cheap_path.stat().st_size, "full_frames_fused": full.fusion.frames_fused,
-              "cheap_frames_fused": cheap.fusion.frames_fused,
-              **compare_fields(cheap.field.grid.values, full.field.grid.values)}
-    cache = folder / "bench" / f"{obj.name}.json"
+    record = {"name": obj.name, "kind": obj.kind, "seed": job["seed"], "mode": mode, "presses": len(plan.presses),
+              "frames": plan.gelsight_frame_count, "plan_s": t_plan, **full_record, "cheap_s": t_cheap,
+              "cheap_bytes": cheap_path.stat().st_size, "cheap_frames_fused": cheap.fusion.frames_fused,
+              **compare_fields(cheap.field.grid.values, full_values)}
+    cache = folder / "bench" / f"{obj.name}.{mode}.json"
     cache.parent.mkdir(parents=True, exist_ok=True)
     cache.write_text(json.dumps(record, indent=1))
     return record
@@ -186,6 +208,8 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=1, help="objects in parallel (processes)")
     ap.add_argument("--dir", type=Path, default=DEFAULT_DIR)
     ap.add_argument("--model", type=Path, default=DEFAULT_MODEL_PATH, help="error model the cheap route samples")
+    ap.add_argument("--mode", choices=("sampled", "median"), default="sampled",
+                    help="cheap route: seeded draws of the error model, or its conditional medians (seed=None)")
     ap.add_argument("--measure-error-model", action="store_true", help="re-measure the error model, then stop")
     ap.add_argument("--model-objects", type=int, default=9)
     ap.add_argument("--model-seed", type=int, default=300)
@@ -198,14 +222,15 @@ def main() -> None:
     calibration = calibration_file(args.dir)
     jobs, rows = [], []
     for obj in iter_objects(args.objects, "all", args.seed):
-        cache = args.dir / "bench" / f"{obj.name}.json"
+        cache = args.dir / "bench" / f"{obj.name}.{args.mode}.json"
         if cache.exists():
             rows.append(json.loads(cache.read_text()))
             continue
-        jobs.append({"obj": obj, "seed": obj.seed, "folder": str(args.dir), "frames": args.gelsight_frames,
-                     "grid": args.grid, "calibration": str(calibration), "model": str(args.model)})
+        jobs.append({"obj": obj, "seed": obj.seed, "mode": args.mode, "folder": str(args.dir),
+                     "frames": args.gelsight_frames, "grid": args.grid, "calibration": str(calibration),
+                     "model": str(args.model)})
     print(f"{len(rows)} cached, {len(jobs)} to run ({args.gelsight_frames} GelSight frames, {args.grid}^3, "
-          f"model {args.model.name}, {os.cpu_count()} cores)")
+          f"model {args.model.name}, cheap route {args.mode}, {os.cpu_count()} cores)")
     print(f"{'object':28s} " + " ".join(f"IoU{t:<3}" for t in TAUS) + "  MAE_t   plan  full_s cheap_s speed  "
           "full_MB cheap_MB fused_full/cheap")
     for r in rows:

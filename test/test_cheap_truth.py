@@ -58,6 +58,9 @@ def test_sampling_is_seeded_and_shaped(model, plan):
     assert np.array_equal(a, b)
     assert not np.array_equal(a, c)
     assert a.min() >= 0.0 and a.max() <= 1.0
+    median = model.sample_press(truth, None)  # conditional medians: no draws at all
+    assert np.array_equal(median, model.sample_press(truth, None))
+    assert not np.array_equal(median, a)
 
 
 def test_fit_recovers_a_known_gain():

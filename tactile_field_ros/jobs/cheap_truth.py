@@ -69,12 +69,12 @@ class CheapTruthResult:
     contact_frames: int
 
 
-def _contact_events(plan: CapturePlan, model: EstimatorErrorModel, seed: int, threshold: float,
+def _contact_events(plan: CapturePlan, model: EstimatorErrorModel, seed: int | None, threshold: float,
                     topic: str) -> Iterator[tuple[int, int, str, object]]:
     skin = mini.skin_grid_points().astype(np.float32)
     frame_id = GelSightParams().frame_id
     for index, start in enumerate(plan.press_starts):
-        estimates = model.sample_press(press_truth(plan, index), press_rng(seed, index))
+        estimates = model.sample_press(press_truth(plan, index), None if seed is None else press_rng(seed, index))
         for k, values in enumerate(estimates):
             stamp = start + k * GELSIGHT_PERIOD_NS
             cloud = contact_cloud(PressureMap(stamp, frame_id, values), skin, threshold)
@@ -82,23 +82,23 @@ def _contact_events(plan: CapturePlan, model: EstimatorErrorModel, seed: int, th
                 yield stamp, _GELSIGHT_PRIORITY, topic, cloud
 
 
-def cheap_truth_field(plan: CapturePlan, *, model: EstimatorErrorModel | None = None, seed: int = 0,
+def cheap_truth_field(plan: CapturePlan, *, model: EstimatorErrorModel | None = None, seed: int | None = 0,
                       grid_size: int = 100, fusion_overrides: dict[str, Any] | None = None) -> CheapTruthResult:
     """The ground-truth field of ``plan`` from modelled estimates (no tactile image rendered); see the module doc.
 
     ``seed`` picks the estimator errors (press i draws from ``press_rng(seed, i)``): the same plan, model
-    and seed give the same field.
+    and seed give the same field. ``seed=None`` takes the model's conditional medians instead of draws.
     """
     if not isinstance(plan, CapturePlan):
         raise ValidationError(f"plan: expected a CapturePlan, got {type(plan).__name__}")
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise ValidationError(f"seed: expected an integer >= 0, got {seed!r}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
+        raise ValidationError(f"seed: expected an integer >= 0 or None, got {seed!r}")
     model = model if model is not None else load_error_model()
     meta = plan.metadata()
     fusion = fusion_node(meta, grid_size=grid_size, fusion_overrides=fusion_overrides)
     threshold = GelSightParams().contact_threshold
     counter = itertools.count()
-    contacts = _contact_events(plan, model, int(seed), threshold, GelSightNode.contacts.topic)
+    contacts = _contact_events(plan, model, None if seed is None else int(seed), threshold, GelSightNode.contacts.topic)
     frames = {"n": 0}
 
     def counted(events: Iterable[tuple[int, int, str, object]]) -> Iterator[tuple[int, int, str, object]]:

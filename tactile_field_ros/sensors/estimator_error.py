@@ -133,14 +133,23 @@ class EstimatorErrorModel:
             out[k] = z if k == 0 else rho * out[k - 1] + math.sqrt(1.0 - rho * rho) * z
         return out
 
-    def sample_press(self, truth: object, rng: np.random.Generator) -> np.ndarray:
-        """Estimates (float32, same shape) for the true pressures of one press, (frames, 24, 32) in [0, 1]."""
+    def sample_press(self, truth: object, rng: np.random.Generator | None) -> np.ndarray:
+        """Estimates (float32, same shape) for the true pressures of one press, (frames, 24, 32) in [0, 1].
+
+        ``rng=None`` gives the conditional median of every draw instead (deterministic): no sampling
+        noise, so the field it makes scatters less about the full route's one realization of the
+        estimator's errors than a sampled field does (which carries its own realization).
+        """
         s = check_truth(truth)
         frames = s.shape[0]
-        u = ndtr(self.latent(frames, rng))
-        w_blank = ndtr(_ar1(rng.standard_normal(frames), self.blank_rho))
-        w_gain = ndtr(_ar1(rng.standard_normal(frames), self.gain_rho))
-        w_spill = ndtr(_ar1(rng.standard_normal(frames), self.spill_rho))
+        if rng is None:
+            u = np.full(s.shape, 0.5)
+            w_blank = w_gain = w_spill = np.full(frames, 0.5)
+        else:
+            u = ndtr(self.latent(frames, rng))
+            w_blank = ndtr(_ar1(rng.standard_normal(frames), self.blank_rho))
+            w_gain = ndtr(_ar1(rng.standard_normal(frames), self.gain_rho))
+            w_spill = ndtr(_ar1(rng.standard_normal(frames), self.spill_rho))
         levels = np.asarray(QUANTILE_LEVELS)
         out = np.zeros(s.shape, dtype=np.float64)
         pressed = s > 0
