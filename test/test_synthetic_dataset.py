@@ -45,6 +45,7 @@ def test_every_split_is_built_by_its_route_with_part_labels(built: tuple) -> Non
     assert manifest["views"] == 3 and manifest["grid_shape"] == [32, 32, 32]
     for entry in manifest["objects"]:
         assert entry["metadata"]["truth_route"] == ROUTES[entry["split"]]
+        assert entry["metadata"].get("cheap_route_mode") == ("median" if entry["split"] == "train" else None)
         assert entry["id"].startswith(entry["split"] + "-")
         arrays = load_object(out / "dataset", entry)
         labels, field = arrays["part_labels"], arrays["field"]

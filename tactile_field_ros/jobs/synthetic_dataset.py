@@ -37,6 +37,11 @@ from tactile_field_ros.validation import ValidationError
 ROUTES = {"train": "cheap", "validation": "full", "test": "full"}
 #: The builder's order: what recipes and models are judged on first, so a partial build is already usable.
 BUILD_ORDER = ("validation", "test", "train")
+#: The cheap route takes the error model's conditional medians rather than seeded draws: measured against
+#: the full route on 12 objects (bench/cheap_ground_truth.py), medians agree better on every figure
+#: (IoU at tau 0.05/0.1/0.3: 0.878/0.887/0.887 vs 0.848/0.832/0.813; touched-level MAE 0.055 vs 0.083),
+#: and the full route is what the judged splits are scored against.
+CHEAP_ROUTE_MODE = "median"
 #: Camera views of the recorded capture itself; the dataset's views are rendered separately.
 CAPTURE_VIEWS, CAPTURE_IMAGE = 2, (64, 48)
 
@@ -108,7 +113,8 @@ def _full_route_field(plan: Any, params: SyntheticDatasetParams, work: Path) -> 
 def _cheap_route_field(plan: Any, params: SyntheticDatasetParams) -> tuple[Any, int]:
     from tactile_field_ros.jobs.cheap_truth import cheap_truth_field
 
-    result = cheap_truth_field(plan, seed=int(plan.obj.seed), grid_size=params.grid_size)
+    result = cheap_truth_field(plan, seed=None if CHEAP_ROUTE_MODE == "median" else int(plan.obj.seed),
+                               grid_size=params.grid_size)
     return result.field, int(result.fusion.frames_fused)
 
 
@@ -143,6 +149,7 @@ def build_object(split: str, index: int, params: SyntheticDatasetParams, work: P
     labels = part_label_grid(obj, truth.transform, field)
     meta = plan.metadata()
     info = {"population_index": index, "truth_route": route, "frames_fused": frames,
+            **({"cheap_route_mode": CHEAP_ROUTE_MODE} if route == "cheap" else {}),
             "views_source": f"rendered (evaluation_views, {params.background} background)",
             **{key: meta[key] for key in ("kind", "seed", "design", "split", "recipe", "object_pose_world")
                if key in meta},
@@ -238,6 +245,7 @@ def assemble(out: str | Path, dataset: str | Path, params: SyntheticDatasetParam
     from tactile_field_ros.synth.population import describe_population
 
     info = {"builder": "tactile_field_ros.jobs.synthetic_dataset", "params": asdict(params), "routes": ROUTES,
+            "cheap_route_mode": CHEAP_ROUTE_MODE,
             "split_counts": counts, "skipped": skipped, "population": describe_population()}
     return write_dataset(dataset, (_load_sample(p) for p in chosen), field_dtype=params.field_dtype, extra=info,
                          progress=False)
