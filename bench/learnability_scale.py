@@ -20,7 +20,7 @@ Scoring views: the source views ``--score-views`` of each object (train: the fir
 objects), predicted as ``tactile-field evaluate`` does (object-frame grid resampled, ``exact=False``).
 
 Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
-       [--steps 1500] [--out runs/learnability_scale]
+       [--steps 3000] [--out runs/learnability_scale]
 """
 
 from __future__ import annotations
@@ -61,6 +61,7 @@ def recipe(dataset: Path, out_dir: Path, steps: int) -> dict[str, Any]:
                lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[], init=None)
     cfg["loss"] = {**cfg["loss"], "taus": list(EVAL_TAUS)}
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
+    cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
                max_minutes=None, checkpoint_every=1, keep_checkpoints=False, resume=True, device="cpu",
                num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=False, log_every=20, name="model")
@@ -159,9 +160,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=Path, required=True, help="jobs.synthetic_dataset output (its samples/)")
     ap.add_argument("--sizes", type=int, nargs="+", default=[30, 100, 300, 1000])
-    ap.add_argument("--steps", type=int, default=1500, help="optimizer steps per model (same for every size)")
+    ap.add_argument("--steps", type=int, default=3000, help="optimizer steps per model (same for every size)")
     ap.add_argument("--score-views", type=int, nargs="+", default=[0, 7], help="source views scored per object")
-    ap.add_argument("--train-objects-scored", type=int, default=48, help="training objects scored (rung 2)")
+    ap.add_argument("--train-objects-scored", type=int, default=30, help="training objects scored (rung 2)")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
     args = ap.parse_args()
     if args.steps < 1 or min(args.sizes) < 1:
