@@ -164,6 +164,8 @@ def main() -> None:
     ap.add_argument("--score-views", type=int, nargs="+", default=[0, 7], help="source views scored per object")
     ap.add_argument("--train-objects-scored", type=int, default=30, help="training objects scored (rung 2)")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
+    ap.add_argument("--reference", nargs="*", default=[], metavar="CHECKPOINT",
+                    help="also score these checkpoints (e.g. the shipped ones) on validation and test, once each")
     args = ap.parse_args()
     if args.steps < 1 or min(args.sizes) < 1:
         raise SystemExit("--steps and --sizes must be positive")
@@ -182,6 +184,16 @@ def main() -> None:
             continue
         r = records[-1]
         print(f"size {size}: trained {r.get('train_seconds', 0):.0f} s", flush=True)
+    references = {}
+    if args.reference and records:
+        dataset = args.out / f"dataset_{records[0]['size']}"  # every size shares its validation and test objects
+        cache = args.out / "references.json"
+        references = json.loads(cache.read_text()) if cache.is_file() else {}
+        for stem in args.reference:
+            if stem not in references:
+                references[stem] = {split: score_split(Path(stem), dataset, split, args.score_views, None)
+                                    for split in ("validation", "test")}
+                cache.write_text(json.dumps(references, indent=2))
     print(f"\n{'objects':>8s} {'split':10s} {'n':>4s} {'IoU':>6s} {'Chamfer':>8s} {'F1':>6s} {'Spearman':>9s} "
           f"{'parts':>6s}  by kind")
     for r in records:
@@ -190,6 +202,11 @@ def main() -> None:
             kinds = " ".join(f"{k} {v:.2f}" for k, v in s["spearman_by_kind"].items())
             print(f"{r['size']:8d} {split:10s} {s['objects']:4d} {s['iou']:6.3f} {s['chamfer']:8.3f} {s['f1']:6.3f} "
                   f"{s['spearman']:9.3f} {s['parts']:6d}  {kinds}")
+    for stem, scores in references.items():
+        for split, sc in scores.items():
+            kinds = " ".join(f"{k} {v:.2f}" for k, v in sc["spearman_by_kind"].items())
+            print(f"{Path(stem).name:>8.8s} {split:10s} {sc['objects']:4d} {sc['iou']:6.3f} {sc['chamfer']:8.3f} "
+                  f"{sc['f1']:6.3f} {sc['spearman']:9.3f} {sc['parts']:6d}  {kinds}")
     if records:
         top = records[-1]["scores"]
         print(f"\nrung 2 at {records[-1]['size']} objects: train IoU {top['train']['iou']:.3f} "
