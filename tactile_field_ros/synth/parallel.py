@@ -6,22 +6,39 @@ Results come back in input order and at most ``window`` tasks are in flight, so 
 MCAP writer) never makes the workers pile up gigabytes of images. Workers are spawned, not forked,
 so a parent that has started threads (torch, BLAS) cannot deadlock them. With ``workers <= 1`` the
 map runs in-process, which is what the tests use.
+
+A worker stops within :data:`PARENT_POLL_S` once its parent is gone: a parent killed by a signal never
+shuts its pool down, and orphaned workers would otherwise finish (and write) work nobody collects, after
+the user stopped the job.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import os
+import threading
+import time
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from typing import Any
 
 _STATE: dict[str, Any] = {}
+#: How often a worker checks that the process that started it still exists.
+PARENT_POLL_S = 0.5
 
 
-def _init(state: dict[str, Any]) -> None:
+def _exit_with_parent(parent: int) -> None:
+    while True:
+        time.sleep(PARENT_POLL_S)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _init(state: dict[str, Any], parent: int) -> None:
     _STATE.clear()
     _STATE.update(state)
+    threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True, name="exit-with-parent").start()
 
 
 def _apply(fn: Callable[[dict[str, Any], Any], Any], item: Any) -> Any:
@@ -41,7 +58,8 @@ def ordered_map(fn: Callable[[dict[str, Any], Any], Any], items: Iterable[Any], 
         return
     window = window or 2 * workers
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init, initargs=(state,)) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init,
+                             initargs=(state, os.getpid())) as pool:
         pending: deque[Future] = deque()
         for item in items:
             pending.append(pool.submit(_apply, fn, item))
