@@ -109,6 +109,9 @@ INPUT_CASES: dict[str, Argv] = {
                                                            "--quiet", "--calibration", p],
     "evaluate --baseline": lambda p, o, rec, par: ["evaluate", str(o), "--out", str(o / "eval"), "--baseline", p,
                                                    "--quiet"],
+    "synth-dataset --calibration": lambda p, o, rec, par: ["synth-dataset", "--out", str(o / "synthetic"), "--train",
+                                                           "1", "--validation", "1", "--test", "0", "--calibration",
+                                                           p, "--quiet"],
 }
 
 def _train_config(work: Path) -> Path:
@@ -141,6 +144,8 @@ OUTPUT_CASES: dict[str, tuple[Argv, tuple[str, ...]]] = {
                         NOT_A_DIRECTORY),
     "train-pressure --out": (lambda p, o, rec, par: ["train-pressure", "--objects", "1", "--out", p], NOT_A_FILE),
     "fuse --out": (lambda p, o, rec, par: ["fuse", str(rec), "--out", p, "--quiet"], NOT_A_FILE),
+    "synth-dataset --out": (lambda p, o, rec, par: ["synth-dataset", "--out", p, "--train", "1", "--validation", "0",
+                                                    "--test", "0", "--quiet"], NOT_A_DIRECTORY),
 }
 OUTPUT_TABLE = [(case, kind) for case, (_, kinds) in sorted(OUTPUT_CASES.items()) for kind in kinds]
 

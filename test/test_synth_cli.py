@@ -76,7 +76,9 @@ def test_synth_streams_a_billion_objects_one_at_a_time(tmp_path):
         [sys.executable, "-m", "tactile_field_ros.cli", "synth", "--objects", "1000000000", "--out", str(out),
          "--views", "2", "--gelsight-frames", "22", "--width", "32", "--height", "24", "--quiet"],
         cwd=repo, env={**os.environ, "PYTHONPATH": str(repo)}, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-        text=True)
+        # SIGINT as a terminal's Ctrl-C gives it, even where the suite runs as a background job (such a job
+        # starts with SIGINT ignored, and children inherit that)
+        text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + 120.0
         while not list(out.glob("*.json")) and time.monotonic() < deadline and proc.poll() is None:

@@ -40,12 +40,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Build the missing samples, then assemble the dataset; print a line per object and the counts."""
+    from tactile_field_ros.jobs.outputs import check_output_dir
     from tactile_field_ros.jobs.synthetic_dataset import SyntheticDatasetParams, assemble, build_samples
+    from tactile_field_ros.sensors.calibration import GelSightCalibration
 
+    check_output_dir(args.out)
     params = SyntheticDatasetParams(train=args.train, validation=args.validation, test=args.test,
                                     calibration=args.calibration, views=args.views, image_size=args.image_size,
                                     grid_size=args.grid, gelsight_frames=args.gelsight_frames,
                                     population_seed=args.population_seed, workers=args.workers)
+    if args.calibration:  # read once up front: a bad file is one error before any object is built
+        GelSightCalibration.load(args.calibration)
     if not args.assemble_only:
         for line in build_samples(args.out, params, progress=not args.quiet):
             print(line, flush=True)
