@@ -3,7 +3,7 @@
 """ament_python build of tactile_field_ros: executables to lib/<pkg>, data files to share/<pkg>.
 
 Launch files, parameter files and the viewer configs (rviz/, foxglove/) go to share/<pkg>, where
-tactile_field_ros/nodes/share.py finds them through the ament index.
+nodes/share.py finds them through the ament index.
 """
 
 from glob import glob
@@ -11,23 +11,31 @@ from glob import glob
 from setuptools import find_packages, setup
 
 PACKAGE = "tactile_field_ros"
+#: Installed name -> source folder for the ROS-facing rooms (the same names as nodes/share.py's PYTHON_PACKAGES).
+RENAMED_ROOMS = {f"{PACKAGE}_msg_adapters": "msg_adapters", f"{PACKAGE}_nodes": "nodes"}
+PACKAGES = find_packages(include=[PACKAGE, PACKAGE + ".*"]) + [
+    f"{name}.{sub}" if sub else name
+    for name, folder in RENAMED_ROOMS.items()
+    for sub in ["", *find_packages(folder)]
+]
 
 #: Node executables (``ros2 run tactile_field_ros <name>``) and the command-line tool.
 CONSOLE_SCRIPTS = [
-    "camera = tactile_field_ros.nodes.executables:camera",
-    "gelsight = tactile_field_ros.nodes.executables:gelsight",
-    "mocap_relay = tactile_field_ros.nodes.executables:mocap_relay",
-    "tactile_fusion = tactile_field_ros.nodes.executables:tactile_fusion",
-    "field_predictor = tactile_field_ros.nodes.executables:field_predictor",
-    "planner = tactile_field_ros.nodes.executables:planner",
-    "recorder = tactile_field_ros.nodes.executables:recorder",
-    "tactile-field = tactile_field_ros.cli:main",
+    "camera = tactile_field_ros_nodes.executables:camera",
+    "gelsight = tactile_field_ros_nodes.executables:gelsight",
+    "mocap_relay = tactile_field_ros_nodes.executables:mocap_relay",
+    "tactile_fusion = tactile_field_ros_nodes.executables:tactile_fusion",
+    "field_predictor = tactile_field_ros_nodes.executables:field_predictor",
+    "planner = tactile_field_ros_nodes.executables:planner",
+    "recorder = tactile_field_ros_nodes.executables:recorder",
+    "tactile-field = tactile_field_ros_nodes.cli:main",
 ]
 
 setup(
     name=PACKAGE,
     version="0.1.0",
-    packages=find_packages(exclude=["test", "test.*", "bench", "bench.*"]),
+    packages=PACKAGES,
+    package_dir=RENAMED_ROOMS,
     package_data={
         "tactile_field_ros.model": ["weights/*.safetensors", "weights/*.json", "configs/*.yaml"],
         "tactile_field_ros.sensors": ["weights/*.safetensors", "weights/*.json"],

@@ -43,11 +43,11 @@ from pathlib import Path
 
 import numpy as np
 
-from tactile_field_ros.jobs.cheap_truth import cheap_truth_field, measure_error_model
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.sensors.estimator_error import DEFAULT_MODEL_PATH, load_error_model
 from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
 from tactile_field_ros.synth.objects import iter_objects
+from tactile_field_ros_nodes.jobs.cheap_truth import cheap_truth_field, measure_error_model
 
 TAUS = (0.05, 0.1, 0.3)
 IOU_GOAL = 0.8
@@ -64,7 +64,7 @@ def capture_config(frames: int) -> CaptureConfig:
 
 def calibration_file(folder: Path) -> Path:
     """The classical estimator's calibration from a simulated ball session (made once, as train_tiny.sh makes it)."""
-    from tactile_field_ros.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
+    from tactile_field_ros_nodes.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
 
     out = folder / "gelsight_calibration.safetensors"
     if not out.exists():
@@ -99,8 +99,8 @@ FULL_KEYS = ("full_s", "full_record_s", "full_bytes", "full_frames_fused")
 def full_route(job: dict, plan) -> tuple[dict, np.ndarray]:
     """The full route's figures and field for one object: cached (``<name>.full.json`` + its field file) or run."""
     from tactile_field_ros.field_io import load_field
-    from tactile_field_ros.jobs.capture import record_stream
-    from tactile_field_ros.jobs.fuse import fuse_recording, save_fused_field
+    from tactile_field_ros_nodes.jobs.capture import record_stream
+    from tactile_field_ros_nodes.jobs.fuse import fuse_recording, save_fused_field
 
     folder, name = Path(job["folder"]), plan.obj.name
     cache, field_path = folder / "bench" / f"{name}.full.json", folder / "fields" / f"{name}_full.npz"
@@ -124,7 +124,7 @@ def full_route(job: dict, plan) -> tuple[dict, np.ndarray]:
 
 def run_object(job: dict) -> dict:
     """Both routes on one object's plan; the per-object record (also written to the cache)."""
-    from tactile_field_ros.jobs.fuse import save_fused_field
+    from tactile_field_ros_nodes.jobs.fuse import save_fused_field
 
     obj, mode = job["obj"], job["mode"]
     folder = Path(job["folder"])

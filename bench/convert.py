@@ -13,11 +13,11 @@ import timeit
 
 import numpy as np
 
-from tactile_field_ros.msg_adapters import typestore
-from tactile_field_ros.msg_adapters.convert.field import FIELD_TYPE, field_from_msg, field_to_msg
-from tactile_field_ros.msg_adapters.convert.image import IMAGE_TYPE, image_from_msg, image_to_msg
-from tactile_field_ros.msg_adapters.convert.markers import MARKER_ARRAY_TYPE, superlevel_markers
 from tactile_field_ros.types import ImageFrame, VoxelGrid
+from tactile_field_ros_msg_adapters import typestore
+from tactile_field_ros_msg_adapters.convert.field import FIELD_TYPE, field_from_msg, field_to_msg
+from tactile_field_ros_msg_adapters.convert.image import IMAGE_TYPE, image_from_msg, image_to_msg
+from tactile_field_ros_msg_adapters.convert.markers import MARKER_ARRAY_TYPE, superlevel_markers
 
 
 def _ms(fn, number: int) -> float:

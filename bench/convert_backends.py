@@ -17,8 +17,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from tactile_field_ros.msg_adapters import registry, typestore
 from tactile_field_ros.types import ImageFrame, VoxelGrid
+from tactile_field_ros_msg_adapters import registry, typestore
 
 
 def best_ms(fn: Callable[[], object], repeat: int) -> float:

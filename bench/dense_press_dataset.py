@@ -24,12 +24,12 @@ import multiprocessing
 import time
 from pathlib import Path
 
-from tactile_field_ros.jobs.capture import record_stream
-from tactile_field_ros.jobs.dataset_builder import BuildParams, assemble_dataset, recording_sample
 from tactile_field_ros.model.dataset import ObjectSample, load_object, read_manifest, write_dataset
 from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
 from tactile_field_ros.synth.objects import SynthObject, make_objects
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros_nodes.jobs.capture import record_stream
+from tactile_field_ros_nodes.jobs.dataset_builder import BuildParams, assemble_dataset, recording_sample
 
 
 def shipped_objects(count: int = 40) -> list[tuple[int, SynthObject]]:

@@ -41,16 +41,16 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from tactile_field_ros.jobs.capture import record_stream  # noqa: E402
-from tactile_field_ros.msg_adapters import registry  # noqa: E402
-from tactile_field_ros.msg_adapters.recording.reader import open_recording  # noqa: E402
-from tactile_field_ros.nodes.component import Component  # noqa: E402
-from tactile_field_ros.nodes.gelsight import GelSightNode, GelSightParams  # noqa: E402
-from tactile_field_ros.nodes.local_host import LocalHost  # noqa: E402
-from tactile_field_ros.nodes.recorder import RecorderSink  # noqa: E402
-from tactile_field_ros.nodes.replay import replay_source  # noqa: E402
-from tactile_field_ros.nodes.tactile_fusion import FusionParams, TactileFusionNode  # noqa: E402
 from tactile_field_ros.types import CameraIntrinsics, ImageFrame, VoxelGrid  # noqa: E402
+from tactile_field_ros_msg_adapters import registry  # noqa: E402
+from tactile_field_ros_msg_adapters.recording.reader import open_recording  # noqa: E402
+from tactile_field_ros_nodes.component import Component  # noqa: E402
+from tactile_field_ros_nodes.gelsight import GelSightNode, GelSightParams  # noqa: E402
+from tactile_field_ros_nodes.jobs.capture import record_stream  # noqa: E402
+from tactile_field_ros_nodes.local_host import LocalHost  # noqa: E402
+from tactile_field_ros_nodes.recorder import RecorderSink  # noqa: E402
+from tactile_field_ros_nodes.replay import replay_source  # noqa: E402
+from tactile_field_ros_nodes.tactile_fusion import FusionParams, TactileFusionNode  # noqa: E402
 
 CAMERA_HZ = 30.0
 GOAL_LOCAL_X_REALTIME = 5.0
@@ -98,7 +98,7 @@ def _live_stream(plan: Any) -> Iterator[tuple[str, int, Any]]:
 
 def make_recording(out: Path, seconds: float, seed: int = 0) -> tuple[Path, Path]:
     """The live-rate capture recording and a GelSight calibration for it."""
-    from tactile_field_ros.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
+    from tactile_field_ros_nodes.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
 
     plan = _capture_plan(seconds, seed)
     rec = out / "live_capture.mcap"
@@ -181,7 +181,7 @@ def node_process_main(name: str, params_json: str, report: str) -> int:
     import rclpy
     from rclpy.executors import ExternalShutdownException
 
-    from tactile_field_ros.nodes.rclpy_host import make_node
+    from tactile_field_ros_nodes.rclpy_host import make_node
 
     times: dict[str, list[float]] = {}
     params = json.loads(params_json)
@@ -206,8 +206,8 @@ def play(rec: Path, rate: float, subscribers: dict[str, int], timeout_s: float =
     """Publish the recording's CDR bytes at their recorded times (x ``rate``) over rclpy."""
     import rclpy
 
-    from tactile_field_ros.msg_adapters.typestore import msg_class
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
+    from tactile_field_ros_msg_adapters.typestore import msg_class
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
 
     recording = open_recording(rec)
     qos_of = {t.name: ("sensor" if t.type in ("sensor_msgs/msg/Image", "sensor_msgs/msg/CameraInfo",
@@ -259,7 +259,7 @@ def run_rclpy(rec: Path, calibration: Path, clock_offset_ns: int, rate: float, w
     recorded = work / "rclpy_recorded.mcap"
     recorded.unlink(missing_ok=True)
     procs["recorder"] = subprocess.Popen(
-        [sys.executable, "-c", "import sys; from tactile_field_ros.nodes.recorder import main; sys.exit(main())",
+        [sys.executable, "-c", "import sys; from tactile_field_ros_nodes.recorder import main; sys.exit(main())",
          "--ros-args", "-p", f"path:={recorded}"],
         cwd=REPO, stdout=open(work / "recorder.log", "w"), stderr=subprocess.STDOUT, start_new_session=True)
     try:
@@ -298,8 +298,8 @@ def field_publish_cost(repeats: int = 5) -> dict[str, float]:
     """Median ms to convert a 100^3 VoxelGrid to PointCloud2 and publish it, beside a plain byte copy."""
     import rclpy
 
-    from tactile_field_ros.msg_adapters.typestore import msg_class
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
+    from tactile_field_ros_msg_adapters.typestore import msg_class
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
 
     rng = np.random.default_rng(0)
     grid = VoxelGrid.unit_cube(rng.random((100, 100, 100), dtype=np.float32))

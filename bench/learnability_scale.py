@@ -37,12 +37,12 @@ import numpy as np
 from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.part_levels import PartLevel, level_rank_correlation, touched_part_levels
 from tactile_field_ros.evaluation.report import EVAL_TAUS
-from tactile_field_ros.jobs.synthetic_dataset import SyntheticDatasetParams, assemble
 from tactile_field_ros.model.checkpoint import load_checkpoint
 from tactile_field_ros.model.dataset import load_object, read_manifest
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.predict import SourceCamera, predict_field
 from tactile_field_ros.model.training import load_train_config, train
+from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParams, assemble
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "tactile_field_ros/model/configs"

@@ -80,10 +80,10 @@ def sample_rows(samples: Path, splits: tuple[str, ...]) -> list[dict[str, Any]]:
 
 def denser_rows(samples: Path, frames: list[int], objects: int) -> list[dict[str, Any]]:
     """Cheap-route fields of the first validation objects at several campaign sizes."""
-    from tactile_field_ros.jobs.cheap_truth import cheap_truth_field
-    from tactile_field_ros.jobs.synthetic_dataset import part_label_grid
     from tactile_field_ros.synth.capture import CaptureConfig, plan_capture
     from tactile_field_ros.synth.population import build_member
+    from tactile_field_ros_nodes.jobs.cheap_truth import cheap_truth_field
+    from tactile_field_ros_nodes.jobs.synthetic_dataset import part_label_grid
 
     rows = []
     for index in range(objects):

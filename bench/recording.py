@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.recording import COMPRESSIONS, McapRecorder, open_recording
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.recording import COMPRESSIONS, McapRecorder, open_recording
 
 
 def frames(n: int, seed: int = 0) -> list[bytes]:

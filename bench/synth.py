@@ -75,7 +75,7 @@ def main() -> None:
         n_msgs = 0
         t1 = time.perf_counter()
         if args.record:
-            from tactile_field_ros.jobs.capture import record_stream
+            from tactile_field_ros_nodes.jobs.capture import record_stream
 
             with tempfile.TemporaryDirectory() as tmp:
                 record_stream(capture_events(plan), Path(tmp) / "bench.mcap", plan.metadata())

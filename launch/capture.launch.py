@@ -16,7 +16,7 @@ from launch.actions import DeclareLaunchArgument
 from launch.conditions import LaunchConfigurationNotEquals
 from launch.substitutions import LaunchConfiguration
 
-from tactile_field_ros.nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
+from tactile_field_ros_nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
 
 NODES = ("camera", "gelsight", "mocap_relay", "tactile_fusion")
 

@@ -13,7 +13,7 @@ from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.substitutions import LaunchConfiguration
 
-from tactile_field_ros.nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
+from tactile_field_ros_nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
 
 NODES = ("camera", "field_predictor", "planner")
 

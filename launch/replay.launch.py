@@ -16,7 +16,7 @@ from launch import LaunchContext, LaunchDescription
 from launch.actions import DeclareLaunchArgument, ExecuteProcess, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 
-from tactile_field_ros.nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
+from tactile_field_ros_nodes.launch_nodes import PACKAGE, component_node, rviz_argument, viewers
 
 #: Launch argument -> (node, parameter) it sets when not empty.
 FILE_ARGUMENTS = {

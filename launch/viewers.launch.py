@@ -14,7 +14,7 @@ from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-from tactile_field_ros.nodes.launch_nodes import PACKAGE, rviz_argument
+from tactile_field_ros_nodes.launch_nodes import PACKAGE, rviz_argument
 
 
 def generate_launch_description() -> LaunchDescription:

@@ -49,7 +49,7 @@ def _publish_forever() -> None:  # pragma: no cover - runs in its own process
     from rclpy.executors import ExternalShutdownException
     from sensor_msgs.msg import Image, PointCloud2
 
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
 
     classes = {"sensor_msgs/msg/Image": Image, "geometry_msgs/msg/PoseStamped": PoseStamped,
                "sensor_msgs/msg/PointCloud2": PointCloud2}
@@ -129,8 +129,8 @@ def capture_plan(kind: str = "heavy", seed: int = 3, gelsight_frames: int = 40) 
 
 def small_capture(out: Path, kind: str = "heavy", seed: int = 3, gelsight_frames: int = 40) -> Path:
     """A short synthetic capture recording, as ``tactile-field synth`` writes one."""
-    from tactile_field_ros.jobs.capture import record_stream
     from tactile_field_ros.synth.capture import capture_events
+    from tactile_field_ros_nodes.jobs.capture import record_stream
 
     plan = capture_plan(kind, seed, gelsight_frames)
     path = out / f"{plan.obj.name}.mcap"
@@ -146,9 +146,9 @@ def replay_files(out: Path, capture: Path, grid_size: int = 24) -> tuple[Path, P
     import contextlib
     import io
 
-    from tactile_field_ros.cli import main as cli
     from tactile_field_ros.fusion.density import DensityGrid, save_density_grid
-    from tactile_field_ros.jobs.fuse import recording_metadata, synthetic_density
+    from tactile_field_ros_nodes.cli import main as cli
+    from tactile_field_ros_nodes.jobs.fuse import recording_metadata, synthetic_density
 
     calibration = out / "gelsight_calibration.safetensors"
     with contextlib.redirect_stdout(io.StringIO()):
@@ -182,7 +182,7 @@ def _take(topic: str, typename: str, qos: str, out: Path) -> None:  # pragma: no
     from rclpy.serialization import serialize_message
     from rosidl_runtime_py.utilities import get_message
 
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
 
     rclpy.init()
     node = rclpy.create_node("rosbag2_test_take")
@@ -208,10 +208,10 @@ def _rig(port: int, kind: str, seed: int, gelsight_frames: int, trigger: Path) -
     import rclpy
     from sensor_msgs.msg import Image
 
-    from tactile_field_ros.msg_adapters import registry
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
     from tactile_field_ros.synth.capture import capture_events
     from tactile_field_ros.synth.natnet import mocap_packets
+    from tactile_field_ros_msg_adapters import registry
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
 
     plan = capture_plan(kind, seed, gelsight_frames)
     topic = plan.config.topics["gelsight_image"]

@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters import registry, typestore
-from tactile_field_ros.msg_adapters.convert._backend import make
-from tactile_field_ros.msg_adapters.convert.stamps import header_msg, stamp_msg
 from tactile_field_ros.types import PoseSample
+from tactile_field_ros_msg_adapters import registry, typestore
+from tactile_field_ros_msg_adapters.convert._backend import make
+from tactile_field_ros_msg_adapters.convert.stamps import header_msg, stamp_msg
 
 
 def _as_plain(msg):

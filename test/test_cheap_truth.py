@@ -9,10 +9,6 @@ import json
 import numpy as np
 import pytest
 
-from tactile_field_ros.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
-from tactile_field_ros.jobs.capture import record_stream
-from tactile_field_ros.jobs.cheap_truth import cheap_truth_field, press_truth
-from tactile_field_ros.jobs.fuse import fuse_recording
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.sensors.estimator_error import (
     DEFAULT_MODEL_PATH,
@@ -24,6 +20,10 @@ from tactile_field_ros.sensors.estimator_error import (
 from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
 from tactile_field_ros.synth.objects import make_object
 from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_nodes.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
+from tactile_field_ros_nodes.jobs.capture import record_stream
+from tactile_field_ros_nodes.jobs.cheap_truth import cheap_truth_field, press_truth
+from tactile_field_ros_nodes.jobs.fuse import fuse_recording
 
 GRID = 32
 

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The CLI's error policy: every subcommand, fed each kind of bad file, fails with one line and no traceback.
 
-Each case runs in-process through ``tactile_field_ros.cli.main`` (fast); a few run as real processes to prove
+Each case runs in-process through ``tactile_field_ros_nodes.cli.main`` (fast); a few run as real processes to prove
 the exit path (status, stderr) that a shell sees, including a permission error and a full disk.
 """
 
@@ -20,11 +20,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tactile_field_ros import cli
-from tactile_field_ros.cli._errors import EXIT_FAILURE, EXIT_INTERNAL_ERROR, is_expected
-from tactile_field_ros.jobs.capture import record_stream
 from tactile_field_ros.types import PressureMap
 from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_nodes import cli
+from tactile_field_ros_nodes.cli._errors import EXIT_FAILURE, EXIT_INTERNAL_ERROR, is_expected
+from tactile_field_ros_nodes.jobs.capture import record_stream
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 
@@ -216,7 +216,7 @@ def test_expected_failures_and_bugs_are_told_apart() -> None:
     import torch
     import yaml
 
-    from tactile_field_ros.msg_adapters.recording.errors import RecordingError
+    from tactile_field_ros_msg_adapters.recording.errors import RecordingError
 
     for exc in (ValidationError("x"), ValueError("x"), PermissionError(13, "Permission denied", "f"),
                 IsADirectoryError(21, "Is a directory", "d"), OSError(28, "No space left on device"),
@@ -245,7 +245,7 @@ def test_expected_failures_and_bugs_are_told_apart() -> None:
 
 
 def _failing_subcommand(monkeypatch, exc: BaseException) -> None:
-    from tactile_field_ros.cli import info
+    from tactile_field_ros_nodes.cli import info
 
     def fail(args):
         raise exc
@@ -283,7 +283,7 @@ def test_an_expected_failure_is_one_line(monkeypatch, capsys, exc: BaseException
 def _cli_process(argv: list[str], *, preexec: Callable[[], None] | None = None,
                  timeout_s: float = 120.0) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": str(REPO_ROOT)}
-    return subprocess.run([sys.executable, "-m", "tactile_field_ros.cli", *argv], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "tactile_field_ros_nodes.cli", *argv], capture_output=True, text=True,
                           timeout=timeout_s, env=env, cwd=REPO_ROOT, preexec_fn=preexec)
 
 

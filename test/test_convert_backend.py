@@ -9,9 +9,9 @@ import array
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert import _backend
-from tactile_field_ros.msg_adapters.convert.stamps import header_msg
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert import _backend
+from tactile_field_ros_msg_adapters.convert.stamps import header_msg
 
 #: Whether make() builds rclpy messages here (a sourced ROS 2) or rosbags dataclasses.
 RCLPY = ts.rclpy_available()
@@ -90,8 +90,8 @@ def test_byte_buffer_is_the_message_form_and_converters_pack_into_it():
     assert list(buf) == list(range(8))  # the view writes into the value the message keeps
     msg = _backend.make("sensor_msgs/msg/PointCloud2", data=buf)
     assert np.shares_memory(_backend.as_numpy(msg.data, np.uint8), view)  # kept, not copied
-    from tactile_field_ros.msg_adapters.convert.field import field_to_msg
     from tactile_field_ros.types import VoxelGrid
+    from tactile_field_ros_msg_adapters.convert.field import field_to_msg
 
     field = field_to_msg(VoxelGrid.unit_cube(np.ones((2, 3, 4), np.float32), stamp=1))
     _assert_sequence_form(field.data, np.uint8, "B", RCLPY)

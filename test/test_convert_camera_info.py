@@ -7,15 +7,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert._backend import make
-from tactile_field_ros.msg_adapters.convert.camera_info import (
+from tactile_field_ros.types import CameraIntrinsics, ValidationError
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert._backend import make
+from tactile_field_ros_msg_adapters.convert.camera_info import (
     CAMERA_INFO_TYPE,
     camera_info_from_msg,
     camera_info_to_msg,
 )
-from tactile_field_ros.msg_adapters.convert.stamps import header_msg
-from tactile_field_ros.types import CameraIntrinsics, ValidationError
+from tactile_field_ros_msg_adapters.convert.stamps import header_msg
 
 
 def test_round_trip_keeps_k_d_model_and_size_and_derives_r_p():

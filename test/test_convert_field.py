@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from mcap_ros2._dynamic import generate_dynamic
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert._backend import make
-from tactile_field_ros.msg_adapters.convert.field import FIELD_CHANNEL, FIELD_TYPE, field_from_msg, field_to_msg
-from tactile_field_ros.msg_adapters.convert.pointcloud import build_cloud
-from tactile_field_ros.msg_adapters.convert.stamps import header_msg
 from tactile_field_ros.types import ValidationError, VoxelGrid
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert._backend import make
+from tactile_field_ros_msg_adapters.convert.field import FIELD_CHANNEL, FIELD_TYPE, field_from_msg, field_to_msg
+from tactile_field_ros_msg_adapters.convert.pointcloud import build_cloud
+from tactile_field_ros_msg_adapters.convert.stamps import header_msg
 
 
 def _cdr_round_trip(grid: VoxelGrid) -> VoxelGrid:

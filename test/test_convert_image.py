@@ -9,17 +9,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert._backend import make
-from tactile_field_ros.msg_adapters.convert.image import (
+from tactile_field_ros.types import IMAGE_ENCODINGS, ImageFrame, PressureMap, ValidationError
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert._backend import make
+from tactile_field_ros_msg_adapters.convert.image import (
     IMAGE_TYPE,
     image_from_msg,
     image_to_msg,
     pressure_from_msg,
     pressure_to_msg,
 )
-from tactile_field_ros.msg_adapters.convert.stamps import header_msg
-from tactile_field_ros.types import IMAGE_ENCODINGS, ImageFrame, PressureMap, ValidationError
+from tactile_field_ros_msg_adapters.convert.stamps import header_msg
 
 
 def _random_pixels(encoding: str, h: int, w: int, seed: int) -> np.ndarray:

@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert.markers import MARKER_ARRAY_TYPE, superlevel_colors, superlevel_markers
 from tactile_field_ros.types import SuperlevelSet, ValidationError, VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert.markers import MARKER_ARRAY_TYPE, superlevel_colors, superlevel_markers
 
 
 def test_cube_list_holds_exactly_the_voxels_above_tau():

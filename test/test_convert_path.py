@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert.path import PATH_TYPE, path_from_msg, path_to_msg, tangent_orientations
 from tactile_field_ros.types import PlannedPath, ValidationError
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert.path import PATH_TYPE, path_from_msg, path_to_msg, tangent_orientations
 
 
 def test_round_trip_keeps_points_stamps_and_frame():

@@ -11,9 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert._backend import make
-from tactile_field_ros.msg_adapters.convert.pointcloud import (
+from tactile_field_ros.types import TactileCloud, ValidationError
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert._backend import make
+from tactile_field_ros_msg_adapters.convert.pointcloud import (
     POINTCLOUD2_TYPE,
     build_cloud,
     cloud_view,
@@ -21,8 +22,7 @@ from tactile_field_ros.msg_adapters.convert.pointcloud import (
     tactile_cloud_from_msg,
     tactile_cloud_to_msg,
 )
-from tactile_field_ros.msg_adapters.convert.stamps import header_msg
-from tactile_field_ros.types import TactileCloud, ValidationError
+from tactile_field_ros_msg_adapters.convert.stamps import header_msg
 
 # PointField datatype -> struct format character (the independent packer the tests use).
 _STRUCT = {1: "b", 2: "B", 3: "h", 4: "H", 5: "i", 6: "I", 7: "f", 8: "d"}

@@ -9,10 +9,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from tactile_field_ros.geometry import Pose
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert import pose as conv
-from tactile_field_ros.msg_adapters.convert._backend import make
 from tactile_field_ros.types import PoseSample, ValidationError
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert import pose as conv
+from tactile_field_ros_msg_adapters.convert._backend import make
 
 
 def _sample(seed: int, child: str = "gelsight") -> PoseSample:

@@ -21,9 +21,6 @@ rclpy_serialization = pytest.importorskip(
 from core_equality import assert_same_core  # noqa: E402
 
 from tactile_field_ros.geometry import Pose  # noqa: E402
-from tactile_field_ros.msg_adapters import registry  # noqa: E402
-from tactile_field_ros.msg_adapters import typestore as ts  # noqa: E402
-from tactile_field_ros.msg_adapters.convert import _backend, markers  # noqa: E402
 from tactile_field_ros.types import (  # noqa: E402
     CameraIntrinsics,
     ImageFrame,
@@ -33,6 +30,9 @@ from tactile_field_ros.types import (  # noqa: E402
     TactileCloud,
     VoxelGrid,
 )
+from tactile_field_ros_msg_adapters import registry  # noqa: E402
+from tactile_field_ros_msg_adapters import typestore as ts  # noqa: E402
+from tactile_field_ros_msg_adapters.convert import _backend, markers  # noqa: E402
 
 _RNG = np.random.default_rng(7)
 _POSE = PoseSample(1_767_225_600_123_456_789, "world", "gelsight",

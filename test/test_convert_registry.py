@@ -9,7 +9,6 @@ import pytest
 from core_equality import assert_same_core
 
 from tactile_field_ros.geometry import Pose
-from tactile_field_ros.msg_adapters import registry, typestore
 from tactile_field_ros.types import (
     CameraIntrinsics,
     ImageFrame,
@@ -19,6 +18,7 @@ from tactile_field_ros.types import (
     TactileCloud,
     VoxelGrid,
 )
+from tactile_field_ros_msg_adapters import registry, typestore
 
 _RNG = np.random.default_rng(0)
 _POSE = PoseSample(11, "world", "gelsight", Pose(np.array([0.1, 0.2, 0.3]), np.array([0, 0, np.sin(0.3), np.cos(0.3)])))

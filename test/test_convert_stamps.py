@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.convert._backend import make
-from tactile_field_ros.msg_adapters.convert.stamps import MAX_STAMP_NS, header_msg, read_header, stamp_msg, stamp_ns
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.convert._backend import make
+from tactile_field_ros_msg_adapters.convert.stamps import MAX_STAMP_NS, header_msg, read_header, stamp_msg, stamp_ns
 
 
 @pytest.mark.parametrize("ns", [0, 1, 999_999_999, 1_000_000_000, 1_638_821_672_836_230_505, MAX_STAMP_NS])

@@ -19,11 +19,11 @@ import yaml
 from ros2_support import RosProcess, run_bounded
 from rosbag2_support import START_TIMEOUT_S, start_taking, wait_subscribed
 
-from tactile_field_ros.cli import main as cli
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.recording import McapRecorder
-from tactile_field_ros.msg_adapters.recording.reader import open_recording
 from tactile_field_ros.types import PlannedPath, VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.recording import McapRecorder
+from tactile_field_ros_msg_adapters.recording.reader import open_recording
+from tactile_field_ros_nodes.cli import main as cli
 
 FIELD_TOPIC, PATH_TOPIC = "/tactile/predicted_field", "/planner/path"
 FIELD_TYPE, PATH_TYPE = "sensor_msgs/msg/PointCloud2", "nav_msgs/msg/Path"

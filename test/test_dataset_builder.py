@@ -16,9 +16,13 @@ import json
 import numpy as np
 import pytest
 
-from tactile_field_ros.cli import main as cli
-from tactile_field_ros.jobs.capture import record_stream
-from tactile_field_ros.jobs.dataset_builder import (
+from tactile_field_ros.model.dataset import TactileFieldDataset, load_object, read_manifest
+from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
+from tactile_field_ros.synth.objects import make_object
+from tactile_field_ros.types import ValidationError
+from tactile_field_ros_nodes.cli import main as cli
+from tactile_field_ros_nodes.jobs.capture import record_stream
+from tactile_field_ros_nodes.jobs.dataset_builder import (
     BuildParams,
     assemble_dataset,
     build_dataset,
@@ -26,10 +30,6 @@ from tactile_field_ros.jobs.dataset_builder import (
     resize_views,
     split_by_object,
 )
-from tactile_field_ros.model.dataset import TactileFieldDataset, load_object, read_manifest
-from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
-from tactile_field_ros.synth.objects import make_object
-from tactile_field_ros.types import ValidationError
 
 GRID = 16
 

@@ -11,10 +11,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tactile_field_ros.jobs.demo import KINDS, DemoSettings, captures
-from tactile_field_ros.msg_adapters.recording.reader import open_recording
 from tactile_field_ros.sensors.classical import ClassicalPressureEstimator
 from tactile_field_ros.synth.tactile import GEL_STIFFNESS
+from tactile_field_ros_msg_adapters.recording.reader import open_recording
+from tactile_field_ros_nodes.jobs.demo import KINDS, DemoSettings, captures
 
 
 def test_captures_stage_records_each_kind_and_calibrates(tmp_path: Path) -> None:

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from tactile_field_ros.cli import build_parser
-from tactile_field_ros.nodes.describe import describe
-from tactile_field_ros.nodes.graph import COMPONENTS, build_components, load_parameter_file
+from tactile_field_ros_nodes.cli import build_parser
+from tactile_field_ros_nodes.describe import describe
+from tactile_field_ros_nodes.graph import COMPONENTS, build_components, load_parameter_file
 
 
 def _quick_start_commands(readme: str) -> list[str]:
@@ -30,7 +30,7 @@ def test_quick_start_has_exactly_two_commands_and_ci_runs_the_test_one(repo_root
 
 def test_node_reference_is_current(repo_root: Path) -> None:
     assert (repo_root / "docs/nodes.md").read_text() == describe(), \
-        "run: python -m tactile_field_ros.nodes.describe > docs/nodes.md"
+        "run: python -m tactile_field_ros_nodes.describe > docs/nodes.md"
 
 
 def test_every_readme_subcommand_exists_with_help(repo_root: Path) -> None:
@@ -48,8 +48,8 @@ def test_every_readme_subcommand_exists_with_help(repo_root: Path) -> None:
 def test_parameter_files_name_real_nodes_with_valid_parameters(repo_root: Path, name: str) -> None:
     nodes = load_parameter_file(repo_root / "params" / name)
     assert set(nodes) <= set(COMPONENTS)
-    from tactile_field_ros.nodes.component import params_from_mapping
-    from tactile_field_ros.nodes.graph import component_class
+    from tactile_field_ros_nodes.component import params_from_mapping
+    from tactile_field_ros_nodes.graph import component_class
 
     for node, values in nodes.items():
         params_from_mapping(component_class(node).Params, values)  # raises on any bad key or value

@@ -16,7 +16,6 @@ import json
 import numpy as np
 import pytest
 
-from tactile_field_ros.cli import main as cli
 from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.qualitative import QualitativeRow, plot_qualitative, project_field
 from tactile_field_ros.evaluation.report import (
@@ -28,13 +27,14 @@ from tactile_field_ros.evaluation.report import (
     ratios,
 )
 from tactile_field_ros.field_io import load_field
-from tactile_field_ros.jobs.evaluate import EvalParams, evaluate
 from tactile_field_ros.model.checkpoint import save_checkpoint
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import write_dataset
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.toy_data import look_at_c2w, toy_object_samples
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros_nodes.cli import main as cli
+from tactile_field_ros_nodes.jobs.evaluate import EvalParams, evaluate
 
 MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
          "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from ros2_support import RosProcess
 
-from tactile_field_ros.nodes import executables
+from tactile_field_ros_nodes import executables
 
 
 @pytest.fixture
@@ -52,7 +52,7 @@ def main():
 def test_a_sigint_while_a_refused_node_unloads_keeps_its_exit_status(tmp_path: Path, repo_root: Path) -> None:
     (tmp_path / "refusing_node.py").write_text(REFUSING_NODE)
     code = f"import sys; sys.path[:0] = [{str(tmp_path)!r}, {str(repo_root)!r}]; " \
-           "from tactile_field_ros.nodes import executables; sys.exit(executables._run('refusing_node'))"
+           "from tactile_field_ros_nodes import executables; sys.exit(executables._run('refusing_node'))"
     with RosProcess([sys.executable, "-c", code], {}, log_path=tmp_path / "out.log") as proc:
         assert proc.wait_for_output("unloading", timeout_s=60), proc.output_so_far()
         done = proc.stop(signal.SIGINT, grace_s=30)
@@ -63,12 +63,13 @@ def test_a_sigint_while_a_refused_node_unloads_keeps_its_exit_status(tmp_path: P
 def test_every_console_script_goes_through_the_guard(repo_root: Path) -> None:
     text = (repo_root / "setup.py").read_text()
     for name in executables.NODE_EXECUTABLES:
-        assert f'"{name} = tactile_field_ros.nodes.executables:{name}"' in text
+        assert f'"{name} = tactile_field_ros_nodes.executables:{name}"' in text
         assert callable(getattr(executables, name))
     scripts = dict(re.findall(r'"([\w-]+) = ([\w.]+:\w+)"', text))
     others = {name: target for name, target in scripts.items()
-              if target != f"tactile_field_ros.nodes.executables:{name}"}
-    assert others == {"tactile-field": "tactile_field_ros.cli:main"}, f"console scripts that bypass the guard: {others}"
+              if target != f"tactile_field_ros_nodes.executables:{name}"}
+    assert others == {"tactile-field": "tactile_field_ros_nodes.cli:main"}, \
+        f"console scripts that bypass the guard: {others}"
 
 
 @pytest.mark.parametrize("delay_s", [0.3, 1.5])

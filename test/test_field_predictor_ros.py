@@ -17,11 +17,11 @@ import yaml
 from ros2_support import RosProcess
 from rosbag2_support import take_latched, wait_subscribed
 
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.nodes.graph_runner import build_components
-from tactile_field_ros.nodes.local_host import LocalHost
 from tactile_field_ros.synth.objects import make_object
 from tactile_field_ros.types import VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_nodes.graph_runner import build_components
+from tactile_field_ros_nodes.local_host import LocalHost
 
 KIND, SEED, FRAMES = "heavy", 205, 3
 FIELD_TOPIC, FIELD_TYPE = "/tactile/predicted_field", "sensor_msgs/msg/PointCloud2"

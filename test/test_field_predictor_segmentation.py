@@ -17,14 +17,14 @@ import pytest
 
 from tactile_field_ros.geometry import Pose
 from tactile_field_ros.model.checkpoint import load_checkpoint
-from tactile_field_ros.nodes.camera import CameraNode, CameraParams
-from tactile_field_ros.nodes.field_predictor import FieldPredictorNode, PredictorParams
-from tactile_field_ros.nodes.local_host import LocalHost
 from tactile_field_ros.sensors.segmentation import mask_iou
 from tactile_field_ros.synth.camera_sweep import evaluation_views
 from tactile_field_ros.synth.objects import make_object
 from tactile_field_ros.synth.scene_depth import render_scene_frame
 from tactile_field_ros.types import ImageFrame, ValidationError
+from tactile_field_ros_nodes.camera import CameraNode, CameraParams
+from tactile_field_ros_nodes.field_predictor import FieldPredictorNode, PredictorParams
+from tactile_field_ros_nodes.local_host import LocalHost
 
 KIND, SEED, W, H = "heavy", 205, 160, 120  # a held-out object (the shipped datasets use seeds 0-41)
 DEPTH_TOPIC = "camera/aligned_depth_to_color/image_raw"
@@ -33,7 +33,7 @@ PERIOD_NS = 500_000_000  # the camera at 2 Hz
 
 @pytest.fixture(scope="module")
 def model():
-    from tactile_field_ros.nodes.field_predictor import DEFAULT_CHECKPOINT
+    from tactile_field_ros_nodes.field_predictor import DEFAULT_CHECKPOINT
 
     net, _ = load_checkpoint(str(DEFAULT_CHECKPOINT))
     return net.eval()

@@ -9,11 +9,11 @@ import io
 
 import pytest
 
-from tactile_field_ros.cli import main as cli
 from tactile_field_ros.field_io import load_field
-from tactile_field_ros.jobs.capture import record_stream
 from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
 from tactile_field_ros.synth.objects import make_object
+from tactile_field_ros_nodes.cli import main as cli
+from tactile_field_ros_nodes.jobs.capture import record_stream
 
 
 @pytest.fixture(scope="module")

@@ -17,7 +17,7 @@ PROBE = """
 import inspect, re
 import numpy as np
 from tactile_field_ros.fusion import _kernels as kern, field
-from tactile_field_ros.nodes.tactile_fusion import FusionParams, TactileFusionNode
+from tactile_field_ros_nodes.tactile_fusion import FusionParams, TactileFusionNode
 
 # the loops the field code dispatches from Python (their own callees compile inside them)
 loops = [getattr(kern, n) for n in sorted(set(re.findall(r"kern\\.(\\w+)\\(", inspect.getsource(field))))]

@@ -15,12 +15,12 @@ import logging
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.nodes.component import Component, In, Out
-from tactile_field_ros.nodes.handler_policy import HandlerErrors
-from tactile_field_ros.nodes.local_host import LocalHost, RawMessage
 from tactile_field_ros.types import PressureMap
 from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_nodes.component import Component, In, Out
+from tactile_field_ros_nodes.handler_policy import HandlerErrors
+from tactile_field_ros_nodes.local_host import LocalHost, RawMessage
 
 TOPIC = "gelsight/pressure"
 

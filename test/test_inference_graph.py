@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from tactile_field_ros.nodes.camera import CameraNode, CameraParams
-from tactile_field_ros.nodes.field_predictor import DEFAULT_CHECKPOINT, FieldPredictorNode, PredictorParams
-from tactile_field_ros.nodes.graph_runner import run_graph
-from tactile_field_ros.nodes.local_host import LocalHost
-from tactile_field_ros.nodes.planner import PlannerNode, PlannerParams
 from tactile_field_ros.types import VoxelGrid
+from tactile_field_ros_nodes.camera import CameraNode, CameraParams
+from tactile_field_ros_nodes.field_predictor import DEFAULT_CHECKPOINT, FieldPredictorNode, PredictorParams
+from tactile_field_ros_nodes.graph_runner import run_graph
+from tactile_field_ros_nodes.local_host import LocalHost
+from tactile_field_ros_nodes.planner import PlannerNode, PlannerParams
 
 
 def test_shipped_checkpoint_exists_and_is_small() -> None:

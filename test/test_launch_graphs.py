@@ -34,7 +34,7 @@ DENSITY = "object_density.npz"
 def write_density_grid(recording: Path, out: Path, cells: int = 64) -> Path:
     """The synthetic object's density sampled on a grid over its box: what a NeRF export would give."""
     from tactile_field_ros.fusion import DensityGrid, save_density_grid
-    from tactile_field_ros.jobs.fuse import recording_metadata, synthetic_density
+    from tactile_field_ros_nodes.jobs.fuse import recording_metadata, synthetic_density
 
     sigma, (lo, hi) = synthetic_density(recording_metadata(recording), 100)
     axes = [lo[a] + (np.arange(cells) + 0.5) * (hi[a] - lo[a]) / cells for a in range(3)]
@@ -80,7 +80,7 @@ def test_replay_launch_fuses_a_synthetic_capture(ros2_install: dict[str, str], c
 def test_replay_launch_names_a_missing_file(ros2_install: dict[str, str], capture_inputs: Path, tmp_path: Path,
                                             argument: str, node: str, parameter: str) -> None:
     """A calibration or density file that does not exist stops its node at start with one line naming it."""
-    from tactile_field_ros.nodes.rclpy_host import EXIT_REFUSED
+    from tactile_field_ros_nodes.rclpy_host import EXIT_REFUSED
 
     missing = tmp_path / f"no_such_{argument}"
     other = {"gelsight": "tactile_fusion", "tactile_fusion": "gelsight"}[node]
@@ -132,7 +132,7 @@ def free_udp_port() -> int:
 
 def write_capture_graph(inputs: Path) -> Path:
     """capture.yaml for this machine: the synthetic camera, the relay on loopback, the test's files."""
-    from tactile_field_ros.jobs.fuse import recording_metadata
+    from tactile_field_ros_nodes.jobs.fuse import recording_metadata
 
     offset = int(recording_metadata(inputs / "capture.mcap")["mocap"]["clock_offset_ns"])
     graph = {

@@ -1,6 +1,6 @@
 # Copyright 2026 The tactile_field_ros Authors
 # SPDX-License-Identifier: Apache-2.0
-"""tactile_field_ros/nodes/share.py: the package's data from the ament index when installed, else from the source tree.
+"""nodes/share.py: the package's data from the ament index when installed, else from the source tree.
 
 The installed case end to end (``tactile-field replay`` from a colcon install with its default params)
 is in ``test_launch_graphs.py``; here the lookup itself, with a real ament index layout in a
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from tactile_field_ros.nodes import share
+from tactile_field_ros_nodes import share
 
 needs_ament_index = pytest.mark.skipif(importlib.util.find_spec("ament_index_python") is None,
                                        reason="ament_index_python is not installed (no ROS 2 here)")

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-SOURCE_DIRS = ("tactile_field_ros", "launch", "test", "bench", "scripts")
+SOURCE_DIRS = ("tactile_field_ros", "msg_adapters", "nodes", "launch", "test", "bench", "scripts")
 HEADER = "# Copyright 2026 The tactile_field_ros Authors"
 
 

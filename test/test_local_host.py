@@ -10,15 +10,15 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from tactile_field_ros.jobs.capture import record_stream
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.recording.reader import open_recording
-from tactile_field_ros.nodes.component import Component, In, Out, param, params_from_mapping
-from tactile_field_ros.nodes.graph import load_parameter_file
-from tactile_field_ros.nodes.local_host import LocalHost, RawMessage
-from tactile_field_ros.nodes.recorder import RecorderSink
-from tactile_field_ros.nodes.replay import replay_source
 from tactile_field_ros.types import ImageFrame, PressureMap, ValidationError
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.recording.reader import open_recording
+from tactile_field_ros_nodes.component import Component, In, Out, param, params_from_mapping
+from tactile_field_ros_nodes.graph import load_parameter_file
+from tactile_field_ros_nodes.jobs.capture import record_stream
+from tactile_field_ros_nodes.local_host import LocalHost, RawMessage
+from tactile_field_ros_nodes.recorder import RecorderSink
+from tactile_field_ros_nodes.replay import replay_source
 
 
 @dataclass(frozen=True)

@@ -17,12 +17,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tactile_field_ros.cli._errors import EXIT_FAILURE
-from tactile_field_ros.jobs.capture import record_stream
-from tactile_field_ros.msg_adapters.recording.reader import McapRecording
-from tactile_field_ros.nodes.local_host import LocalHost
-from tactile_field_ros.nodes.recorder import RecorderSink
 from tactile_field_ros.types import PressureMap
+from tactile_field_ros_msg_adapters.recording.reader import McapRecording
+from tactile_field_ros_nodes.cli._errors import EXIT_FAILURE
+from tactile_field_ros_nodes.jobs.capture import record_stream
+from tactile_field_ros_nodes.local_host import LocalHost
+from tactile_field_ros_nodes.recorder import RecorderSink
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 TOPIC = "/gelsight/pressure"
@@ -95,7 +95,7 @@ def test_a_full_disk_when_the_recording_closes_is_one_line_not_a_bug(tmp_path) -
     params = tmp_path / "planner.yaml"
     params.write_text("planner:\n  ros__parameters:\n    tau: 0.1\n")
     out = tmp_path / "out.mcap"
-    proc = subprocess.run([sys.executable, "-m", "tactile_field_ros.cli", "replay", str(source),
+    proc = subprocess.run([sys.executable, "-m", "tactile_field_ros_nodes.cli", "replay", str(source),
                            "--params", str(params), "--record", str(out), "--quiet"],
                           capture_output=True, text=True, timeout=120, cwd=REPO_ROOT, preexec_fn=_small_file_limit)
     lines = proc.stderr.strip().splitlines()

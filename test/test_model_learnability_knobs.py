@@ -15,8 +15,8 @@ from tactile_field_ros.model.dataset import write_dataset
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.toy_data import toy_object_samples
 from tactile_field_ros.model.training import load_train_config, train
-from tactile_field_ros.nodes.share import model_weights_dir
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros_nodes.share import model_weights_dir
 
 MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
          "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,

@@ -115,16 +115,16 @@ def test_cosine_schedule_ends_at_lr_min():
 
 def test_cli_train_help_and_run(toy_dir, tmp_path):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
-    help_out = subprocess.run([sys.executable, "-m", "tactile_field_ros.cli", "train", "--help"], capture_output=True,
-                              text=True, env=env, cwd=REPO)
+    help_out = subprocess.run([sys.executable, "-m", "tactile_field_ros_nodes.cli", "train", "--help"],
+                              capture_output=True, text=True, env=env, cwd=REPO)
     assert help_out.returncode == 0 and "CONFIG" in help_out.stdout.upper()
     cfg = tmp_path / "c.json"
     cfg.write_text(json.dumps(base_cfg(toy_dir, tmp_path / "cli", max_steps=1, name="cli")))
-    run = subprocess.run([sys.executable, "-m", "tactile_field_ros.cli", "train", str(cfg), "--no-progress"],
+    run = subprocess.run([sys.executable, "-m", "tactile_field_ros_nodes.cli", "train", str(cfg), "--no-progress"],
                          capture_output=True, text=True, env=env, cwd=REPO, timeout=300)
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip().endswith("cli.safetensors")
-    bad = subprocess.run([sys.executable, "-m", "tactile_field_ros.cli", "train", str(tmp_path / "missing.yaml")],
+    bad = subprocess.run([sys.executable, "-m", "tactile_field_ros_nodes.cli", "train", str(tmp_path / "missing.yaml")],
                          capture_output=True, text=True, env=env, cwd=REPO)
     assert bad.returncode == 1 and "no such file" in bad.stderr
 
@@ -135,7 +135,7 @@ def test_ddp_two_gloo_processes_end_with_identical_weights(toy_dir, tmp_path):
                                        replica_checkpoints=True)))
     env = {**os.environ, "PYTHONPATH": str(REPO), "OMP_NUM_THREADS": "1"}
     run = subprocess.run([sys.executable, "-m", "torch.distributed.run", "--standalone", "--nproc_per_node", "2",
-                          "-m", "tactile_field_ros.cli", "train", str(cfg), "--no-progress"],
+                          "-m", "tactile_field_ros_nodes.cli", "train", str(cfg), "--no-progress"],
                          capture_output=True, text=True, env=env, cwd=REPO, timeout=300)
     assert run.returncode == 0, run.stderr[-3000:]
     r0 = load_file(str(tmp_path / "ddp" / "replica_0.safetensors"))

@@ -1,8 +1,8 @@
 # Copyright 2026 The tactile_field_ros Authors
 # SPDX-License-Identifier: Apache-2.0
-"""ROS 2 name resolution: tactile_field_ros.nodes.names against rcl itself, and both hosts wiring the same topics.
+"""ROS 2 name resolution: tactile_field_ros_nodes.names against rcl itself, and both hosts wiring the same topics.
 
-The tables hold what rcl answers (Jazzy, rcl 9.2). Without ROS they check tactile_field_ros.nodes.names alone; under a
+The tables hold what rcl answers (Jazzy, rcl 9.2). Without ROS they check tactile_field_ros_nodes.names alone; under a
 sourced ROS 2 every row is also put to real rclpy nodes (``Node.resolve_topic_name`` with the same
 namespace and ``--ros-args`` remaps), so a table that drifted from rcl fails.
 """
@@ -13,11 +13,11 @@ import importlib.util
 
 import pytest
 
-from tactile_field_ros.nodes import names
-from tactile_field_ros.nodes.component import Component, In, Out
-from tactile_field_ros.nodes.local_host import LocalHost
 from tactile_field_ros.types import PressureMap
 from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_nodes import names
+from tactile_field_ros_nodes.component import Component, In, Out
+from tactile_field_ros_nodes.local_host import LocalHost
 
 HAVE_RCLPY = importlib.util.find_spec("rclpy") is not None
 NO_RCLPY = "rclpy not importable: source a ROS 2 Jazzy (scripts/ros2_env.sh) to compare with rcl"
@@ -207,7 +207,7 @@ def _rclpy_host_topics(rules: list[str]) -> set[str]:
     """The topics the rclpy host's node really creates under these rules (global --ros-args)."""
     import rclpy
 
-    from tactile_field_ros.nodes.rclpy_host import make_node
+    from tactile_field_ros_nodes.rclpy_host import make_node
 
     rclpy.init(args=["names_probe", "--ros-args"] + [x for rule in rules for x in ("-r", rule)])
     try:

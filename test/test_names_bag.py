@@ -17,16 +17,16 @@ from pathlib import Path
 import pytest
 from ros2_support import RosProcess, run_bounded
 
-from tactile_field_ros.msg_adapters.recording import open_recording
+from tactile_field_ros_msg_adapters.recording import open_recording
 
 #: A publisher of the field and goal topics the planner takes, as field_predictor would publish them.
 PUBLISHER = textwrap.dedent("""
     import sys, time
     import numpy as np
     import rclpy
-    from tactile_field_ros.msg_adapters import registry
-    from tactile_field_ros.msg_adapters.typestore import msg_class
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
+    from tactile_field_ros_msg_adapters import registry
+    from tactile_field_ros_msg_adapters.typestore import msg_class
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
     from tactile_field_ros.geometry import Pose
     from tactile_field_ros.planning.scenes import synthetic_field
     from tactile_field_ros.types import PoseSample
@@ -67,7 +67,7 @@ def _record(env: dict[str, str], tmp_path: Path, namespace_args: list[str], topi
 
 
 def _replay(env: dict[str, str], bag: Path, extra: list[str]) -> tuple[int, int, str]:
-    cmd = [sys.executable, "-m", "tactile_field_ros.cli", "replay", str(bag), "--params", str(PARAMS),
+    cmd = [sys.executable, "-m", "tactile_field_ros_nodes.cli", "replay", str(bag), "--params", str(PARAMS),
            "--nodes", "planner", "--quiet", *extra]
     done = run_bounded(cmd, env, timeout_s=240, cwd=Path(__file__).resolve().parents[1])
     assert done.returncode == 0, done.output[-3000:]

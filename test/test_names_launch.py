@@ -12,8 +12,8 @@ import time
 
 from ros2_support import RosProcess, run_bounded
 
-from tactile_field_ros.nodes.local_host import LocalHost
-from tactile_field_ros.nodes.planner import PlannerNode
+from tactile_field_ros_nodes.local_host import LocalHost
+from tactile_field_ros_nodes.planner import PlannerNode
 
 LAUNCH = '''
 from launch import LaunchDescription

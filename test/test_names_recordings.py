@@ -12,16 +12,16 @@ import importlib.util
 import numpy as np
 import pytest
 
-from tactile_field_ros.cli import main as cli
-from tactile_field_ros.jobs.capture import record_stream
-from tactile_field_ros.msg_adapters.recording import open_recording
-from tactile_field_ros.msg_adapters.recording.writer import McapRecorder
-from tactile_field_ros.msg_adapters.registry import encode
-from tactile_field_ros.nodes.component import Component, In, Out
-from tactile_field_ros.nodes.local_host import LocalHost
-from tactile_field_ros.nodes.recorder import RecorderSink
-from tactile_field_ros.nodes.replay import replay_source
 from tactile_field_ros.types import PressureMap
+from tactile_field_ros_msg_adapters.recording import open_recording
+from tactile_field_ros_msg_adapters.recording.writer import McapRecorder
+from tactile_field_ros_msg_adapters.registry import encode
+from tactile_field_ros_nodes.cli import main as cli
+from tactile_field_ros_nodes.component import Component, In, Out
+from tactile_field_ros_nodes.jobs.capture import record_stream
+from tactile_field_ros_nodes.local_host import LocalHost
+from tactile_field_ros_nodes.recorder import RecorderSink
+from tactile_field_ros_nodes.replay import replay_source
 
 
 def _pressure(stamp: int) -> PressureMap:
@@ -100,7 +100,7 @@ def test_rclpy_recorder_resolves_its_topics_for_its_namespace(tmp_path):
     import rclpy
     from rclpy.parameter import Parameter
 
-    from tactile_field_ros.nodes.recorder import make_recorder_node
+    from tactile_field_ros_nodes.recorder import make_recorder_node
 
     context = rclpy.Context()
     rclpy.init(context=context)

@@ -14,14 +14,14 @@ import pytest
 from natnet_mutation import mutate
 
 from tactile_field_ros.geometry import Pose
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.convert.stamps import MAX_STAMP_NS
-from tactile_field_ros.nodes.local_host import LocalHost
-from tactile_field_ros.nodes.mocap_relay import MocapRelayNode, MocapRelayParams, natnet_stamp_ns, parse_bodies
 from tactile_field_ros.synth.mocap_sim import MocapBody, MocapConfig, simulate_mocap
 from tactile_field_ros.synth.natnet import NatNetFrame, NatNetRigidBody, encode_frame_of_data, mocap_packets
 from tactile_field_ros.synth.trajectory import Trajectory
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.convert.stamps import MAX_STAMP_NS
+from tactile_field_ros_nodes.local_host import LocalHost
+from tactile_field_ros_nodes.mocap_relay import MocapRelayNode, MocapRelayParams, natnet_stamp_ns, parse_bodies
 
 
 class Collect:

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from tactile_field_ros.geometry import Pose
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.nodes.local_host import LocalHost, RawMessage
-from tactile_field_ros.nodes.planner import PlannerNode, PlannerParams
-from tactile_field_ros.nodes.tactile_fusion import MAX_PENDING_FRAMES, FusionParams, TactileFusionNode
 from tactile_field_ros.planning.scenes import synthetic_field
 from tactile_field_ros.types import PlannedPath, PoseSample, SuperlevelSet, TactileCloud, ValidationError, VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_nodes.local_host import LocalHost, RawMessage
+from tactile_field_ros_nodes.planner import PlannerNode, PlannerParams
+from tactile_field_ros_nodes.tactile_fusion import MAX_PENDING_FRAMES, FusionParams, TactileFusionNode
 
 
 def test_planner_node_plans_around_the_field_and_publishes_a_path() -> None:

@@ -8,12 +8,12 @@ import cv2
 import numpy as np
 import pytest
 
-from tactile_field_ros.nodes.camera import CameraNode, CameraParams
-from tactile_field_ros.nodes.gelsight import GelSightNode, GelSightParams
-from tactile_field_ros.nodes.local_host import LocalHost
-from tactile_field_ros.nodes.rclpy_host import QOS_SETTINGS, parameter_descriptors
-from tactile_field_ros.nodes.tactile_fusion import FusionParams
 from tactile_field_ros.types import CameraIntrinsics, ImageFrame, PoseSample, ValidationError
+from tactile_field_ros_nodes.camera import CameraNode, CameraParams
+from tactile_field_ros_nodes.gelsight import GelSightNode, GelSightParams
+from tactile_field_ros_nodes.local_host import LocalHost
+from tactile_field_ros_nodes.rclpy_host import QOS_SETTINGS, parameter_descriptors
+from tactile_field_ros_nodes.tactile_fusion import FusionParams
 
 
 class Collect:

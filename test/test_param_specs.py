@@ -8,8 +8,9 @@ from dataclasses import dataclass
 
 import pytest
 
-from tactile_field_ros.nodes.component import param
-from tactile_field_ros.nodes.param_specs import (
+from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_nodes.component import param
+from tactile_field_ros_nodes.param_specs import (
     DOUBLE,
     DOUBLE_ARRAY,
     INT64_MAX,
@@ -23,7 +24,6 @@ from tactile_field_ros.nodes.param_specs import (
     coerce,
     param_specs,
 )
-from tactile_field_ros.validation import ValidationError
 
 
 @dataclass(frozen=True)

@@ -15,15 +15,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tactile_field_ros import cli
-from tactile_field_ros.jobs.capture import record_stream
-from tactile_field_ros.nodes.component import param, params_from_mapping, takes_nonfinite, validate_params
-from tactile_field_ros.nodes.graph import build_components, load_parameter_file
-from tactile_field_ros.nodes.graph_runner import run_graph
-from tactile_field_ros.nodes.planner import PlannerParams
-from tactile_field_ros.nodes.tactile_fusion import FusionParams
 from tactile_field_ros.types import PressureMap
 from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_nodes import cli
+from tactile_field_ros_nodes.component import param, params_from_mapping, takes_nonfinite, validate_params
+from tactile_field_ros_nodes.graph import build_components, load_parameter_file
+from tactile_field_ros_nodes.graph_runner import run_graph
+from tactile_field_ros_nodes.jobs.capture import record_stream
+from tactile_field_ros_nodes.planner import PlannerParams
+from tactile_field_ros_nodes.tactile_fusion import FusionParams
 
 
 @dataclass(frozen=True)
@@ -203,7 +203,7 @@ def test_run_with_duration_inf_runs_until_the_recordings_end(tmp_path, capsys) -
     assert cli.main(["run", str(planner), "--recording", str(rec), "--duration", "inf", "--record", str(out),
                      "--quiet"]) == 0
     assert "nodes: planner" in capsys.readouterr().out
-    from tactile_field_ros.msg_adapters.recording.reader import open_recording
+    from tactile_field_ros_msg_adapters.recording.reader import open_recording
 
     assert {t.name: t.count for t in open_recording(out).topics()}["/gelsight/pressure"] == 5
 
@@ -224,8 +224,8 @@ def test_the_rclpy_host_refuses_non_finite_parameters_from_a_params_file(ros2, t
 
     repo = Path(__file__).resolve().parents[1]
     env = {**ros2, "PYTHONPATH": f"{repo}:{ros2.get('PYTHONPATH', '')}"}
-    start = ("import sys; from tactile_field_ros.nodes.rclpy_host import run_component; "
-             "from tactile_field_ros.nodes.planner import PlannerNode; "
+    start = ("import sys; from tactile_field_ros_nodes.rclpy_host import run_component; "
+             "from tactile_field_ros_nodes.planner import PlannerNode; "
              "sys.exit(run_component(PlannerNode, ['planner', '--ros-args', '--params-file', sys.argv[1]]))")
     for line, problem in (("tau: .nan", "parameter 'tau' of PlannerParams: expected a finite number, got nan"),
                           ("start: [0.0, 0.0, .inf]", "parameter 'start' of PlannerParams: element 2: expected a "

@@ -9,12 +9,12 @@ import json
 import numpy as np
 import pytest
 
-from tactile_field_ros.cli import main as cli_main
 from tactile_field_ros.field_io import save_field
 from tactile_field_ros.planning.plan_eval import format_table2
 from tactile_field_ros.planning.scenes import occupancy_baseline, synthetic_field
 from tactile_field_ros.planning.trials import circle_problems, planning_trials, summarize_trials
 from tactile_field_ros.types import ValidationError, VoxelGrid
+from tactile_field_ros_nodes.cli import main as cli_main
 
 N = 32
 

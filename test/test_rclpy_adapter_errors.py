@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """What the adapters raise for hostile rclpy messages is what the handler policy calls bad input.
 
-The rclpy host drops a message whose conversion raises an input error (``tactile_field_ros.nodes.handler_policy``)
+The rclpy host drops a message whose conversion raises an input error (``tactile_field_ros_nodes.handler_policy``)
 and counts anything else as a bug. So every conversion from a real rclpy message, fed seeded
 mutations of a valid one (sizes, steps, encodings, field layouts, truncated or padded data), must
 either succeed or raise an input error: never IndexError, TypeError, struct.error and the like.
@@ -15,8 +15,8 @@ import random
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters import registry
 from tactile_field_ros.types import ImageFrame, PressureMap, TactileCloud, VoxelGrid
+from tactile_field_ros_msg_adapters import registry
 
 MUTATIONS_PER_TYPE = 400
 
@@ -62,8 +62,8 @@ def mutate(msg, rng: random.Random) -> None:
 def test_mutated_rclpy_messages_convert_or_raise_an_input_error(ros2: dict[str, str], core_name: str) -> None:
     from rclpy.serialization import deserialize_message, serialize_message
 
-    from tactile_field_ros.msg_adapters.typestore import msg_class
-    from tactile_field_ros.nodes.handler_policy import is_input_error
+    from tactile_field_ros_msg_adapters.typestore import msg_class
+    from tactile_field_ros_nodes.handler_policy import is_input_error
 
     core = VALID[core_name]()
     typename = registry.typename_of(core)

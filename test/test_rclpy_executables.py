@@ -5,7 +5,7 @@
 Per executable: ``ros2 run`` with its defaults (in a namespace of its own, so the checks see only
 this node) and with every file in ``params/`` that names it (started alongside); ``ros2 node list``,
 ``ros2 topic list -t`` and ``ros2 param describe`` show what ``docs/nodes.md`` says (both come from
-``tactile_field_ros.nodes.describe.node_entries``); SIGINT stops every run with exit 0 and no traceback. A run that
+``tactile_field_ros_nodes.describe.node_entries``); SIGINT stops every run with exit 0 and no traceback. A run that
 cannot start for lack of a device or file says so in one line and exits non-zero; another run then
 passes the file it needs. Every process is group-killed at the end, the CLI runs ``--no-daemon``.
 """
@@ -20,9 +20,9 @@ import numpy as np
 import pytest
 import yaml
 
-from tactile_field_ros.nodes.describe import node_entries
-from tactile_field_ros.nodes.param_specs import READ_ONLY_NOTE
-from tactile_field_ros.nodes.rclpy_host import EXIT_REFUSED
+from tactile_field_ros_nodes.describe import node_entries
+from tactile_field_ros_nodes.param_specs import READ_ONLY_NOTE
+from tactile_field_ros_nodes.rclpy_host import EXIT_REFUSED
 
 PARAMS_DIR = Path(__file__).resolve().parents[1] / "params"
 ENTRIES = {e.name: e for e in node_entries()}
@@ -197,7 +197,7 @@ def test_planner(ros2_install: dict[str, str], tmp_path: Path) -> None:
 
 
 def test_recorder_finishes_its_file_on_sigint(ros2_install: dict[str, str], tmp_path: Path) -> None:
-    from tactile_field_ros.msg_adapters.recording.reader import open_recording
+    from tactile_field_ros_msg_adapters.recording.reader import open_recording
 
     run_executable(ros2_install, tmp_path, "recorder", cwd=tmp_path)
     recording = tmp_path / "recording.mcap"

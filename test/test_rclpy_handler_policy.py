@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tactile_field_ros.msg_adapters import registry
 from tactile_field_ros.types import PressureMap
+from tactile_field_ros_msg_adapters import registry
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 
@@ -30,8 +30,8 @@ PROBE = textwrap.dedent('''
 
     import numpy as np
 
-    from tactile_field_ros.nodes.component import Component, In, Out, param
-    from tactile_field_ros.nodes.rclpy_host import run_component
+    from tactile_field_ros_nodes.component import Component, In, Out, param
+    from tactile_field_ros_nodes.rclpy_host import run_component
     from tactile_field_ros.types import PressureMap
     from tactile_field_ros.validation import ValidationError
 
@@ -81,8 +81,8 @@ def run_probe(env: dict[str, str], tmp_path: Path, namespace: str, with_bug: boo
     from rclpy.executors import SingleThreadedExecutor
     from ros2_support import RosProcess
 
-    from tactile_field_ros.msg_adapters.typestore import msg_class
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
+    from tactile_field_ros_msg_adapters.typestore import msg_class
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
 
     script = tmp_path / "probe.py"
     script.write_text(PROBE)

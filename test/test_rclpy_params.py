@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Both hosts accept exactly the same parameter files; ``ros2 param set`` follows the same rules.
 
-The local host builds a component from a YAML file with ``tactile_field_ros.nodes.graph.build_components``; the rclpy
+The local host builds a component from a YAML file with ``tactile_field_ros_nodes.graph.build_components``; the rclpy
 host gets the same file as ``--params-file`` through rcl's own parser (real rclpy, in this process)
 and builds the component from the node's overrides (``ParameterBinding``, what every executable
 does before it starts). Each file in ``params/`` and a table of edge cases must give the same
@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from tactile_field_ros.nodes.graph import build_components, component_class
 from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_nodes.graph import build_components, component_class
 
 PARAMS_DIR = Path(__file__).resolve().parents[1] / "params"
 
@@ -92,7 +92,7 @@ def rclpy_outcome(context, path: Path, node: str) -> str:
     from rclpy.impl.implementation_singleton import rclpy_implementation
     from rclpy.node import Node
 
-    from tactile_field_ros.nodes.rclpy_host import ParameterBinding
+    from tactile_field_ros_nodes.rclpy_host import ParameterBinding
 
     cls = component_class(node)
     try:
@@ -174,7 +174,7 @@ def test_declared_types_come_from_the_dataclass_not_the_default(ros_context, tmp
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
-    from tactile_field_ros.nodes.rclpy_host import ParameterBinding
+    from tactile_field_ros_nodes.rclpy_host import ParameterBinding
 
     path = tmp_path / "params.yaml"
     path.write_text(yaml.safe_dump({"field_predictor": {"ros__parameters": {"grid_size": 8}}}))

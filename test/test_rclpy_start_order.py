@@ -17,8 +17,8 @@ from pathlib import Path
 
 from ros2_support import RosProcess
 
-from tactile_field_ros.msg_adapters import registry
 from tactile_field_ros.types import PressureMap
+from tactile_field_ros_msg_adapters import registry
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 START_TIMEOUT_S = 120  # rclpy and torch start-up on a loaded 2-core machine
@@ -27,8 +27,8 @@ SLOW_START = textwrap.dedent('''
     import sys
     import time
 
-    from tactile_field_ros.nodes.component import Component, In
-    from tactile_field_ros.nodes.rclpy_host import run_component
+    from tactile_field_ros_nodes.component import Component, In
+    from tactile_field_ros_nodes.rclpy_host import run_component
     from tactile_field_ros.types import PressureMap
 
 
@@ -53,8 +53,8 @@ def test_subscriptions_appear_after_on_start(ros2: dict[str, str], tmp_path: Pat
     import rclpy
     from rclpy.context import Context
 
-    from tactile_field_ros.msg_adapters.typestore import msg_class
-    from tactile_field_ros.nodes.rclpy_host import qos_profile
+    from tactile_field_ros_msg_adapters.typestore import msg_class
+    from tactile_field_ros_nodes.rclpy_host import qos_profile
 
     script = tmp_path / "slow_start.py"
     script.write_text(SLOW_START)

@@ -15,9 +15,9 @@ from pathlib import Path
 import pytest
 from ros2_support import RosProcess
 
-from tactile_field_ros.msg_adapters.recording.qos import parse_qos_profiles
-from tactile_field_ros.msg_adapters.recording.reader import open_recording
-from tactile_field_ros.nodes.recorder import offered_qos_class
+from tactile_field_ros_msg_adapters.recording.qos import parse_qos_profiles
+from tactile_field_ros_msg_adapters.recording.reader import open_recording
+from tactile_field_ros_nodes.recorder import offered_qos_class
 
 START_TIMEOUT_S = 90  # rclpy start-up and discovery on a loaded 2-core machine
 #: After subscribing, for the subscriptions to match and the latched message to arrive.

@@ -17,9 +17,9 @@ from pathlib import Path
 import pytest
 from mcap.opcode import Opcode
 
-from tactile_field_ros.msg_adapters.recording import McapRecording, RecordingError
-from tactile_field_ros.msg_adapters.recording.chunks import chunk_data
-from tactile_field_ros.msg_adapters.recording.lexer import LexResult, lex_chunk, lex_file
+from tactile_field_ros_msg_adapters.recording import McapRecording, RecordingError
+from tactile_field_ros_msg_adapters.recording.chunks import chunk_data
+from tactile_field_ros_msg_adapters.recording.lexer import LexResult, lex_chunk, lex_file
 
 
 def _cases():

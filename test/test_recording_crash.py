@@ -14,13 +14,13 @@ import textwrap
 import pytest
 from rosbags.rosbag2 import Reader as RosbagsReader
 
-from tactile_field_ros.cli import main as cli_main
-from tactile_field_ros.msg_adapters.recording import McapRecording, format_info, recover
+from tactile_field_ros_msg_adapters.recording import McapRecording, format_info, recover
+from tactile_field_ros_nodes.cli import main as cli_main
 
 PAYLOAD = 10_000  # 5 messages (5 x 10031 B records) fill one 50 kB chunk
 CHILD = textwrap.dedent("""
     import sys, time
-    from tactile_field_ros.msg_adapters.recording import McapRecorder
+    from tactile_field_ros_msg_adapters.recording import McapRecorder
     path, stop_after = sys.argv[1], int(sys.argv[2])
     rec = McapRecorder(path, chunk_size=50_000, compression="lz4", metadata={"object": "cube"})
     rec.add_topic("/frames", "std_msgs/msg/UInt8MultiArray", "sensor")

@@ -9,7 +9,7 @@ import zlib
 
 import pytest
 
-from tactile_field_ros.msg_adapters.recording.crc import ParallelCrc, crc32_combine, crc32_of
+from tactile_field_ros_msg_adapters.recording.crc import ParallelCrc, crc32_combine, crc32_of
 
 
 def test_combine_equals_the_crc_of_the_concatenation():

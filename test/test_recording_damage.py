@@ -23,16 +23,16 @@ from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import Channel, Chunk, DataEnd, Header, Message, Schema
 
-from tactile_field_ros.cli import main as cli_main
-from tactile_field_ros.msg_adapters.recording import (
+from tactile_field_ros_msg_adapters.recording import (
     McapRecorder,
     McapRecording,
     RecordingError,
     UnsupportedSchemaError,
     open_recording,
 )
-from tactile_field_ros.msg_adapters.recording.lexer import MAGIC, LexResult, lex_file
-from tactile_field_ros.nodes.replay import replay_source
+from tactile_field_ros_msg_adapters.recording.lexer import MAGIC, LexResult, lex_file
+from tactile_field_ros_nodes.cli import main as cli_main
+from tactile_field_ros_nodes.replay import replay_source
 
 TOPIC = "/frames"
 MEMORY_BOUND = 48 * 1024 * 1024  # peak Python allocations while reading a hostile file
@@ -73,8 +73,8 @@ def _indices(rec: McapRecording) -> list[int]:
 
 def _chunk_messages(path: Path) -> list[list[int]]:
     """Message indices per chunk of an intact file, from the chunks themselves."""
-    from tactile_field_ros.msg_adapters.recording.chunks import chunk_data
-    from tactile_field_ros.msg_adapters.recording.lexer import lex_chunk
+    from tactile_field_ros_msg_adapters.recording.chunks import chunk_data
+    from tactile_field_ros_msg_adapters.recording.lexer import lex_chunk
 
     return [[int.from_bytes(m.data[4:8], "little") for op, _, m in lex_chunk(chunk_data(c)) if op == Opcode.MESSAGE]
             for _, c in _chunks(path)]
@@ -90,7 +90,7 @@ def _cli(args: list[str], capsys) -> tuple[int, str, str]:
 
 @pytest.mark.parametrize("compression", ["auto", "lz4", "zstd", "none"])
 def test_writer_writes_chunk_and_data_section_crcs_by_default(tmp_path, compression):
-    from tactile_field_ros.msg_adapters.recording.chunks import chunk_data
+    from tactile_field_ros_msg_adapters.recording.chunks import chunk_data
 
     path = _write(tmp_path / "crc.mcap", n=60, compression=compression)
     data = path.read_bytes()
@@ -117,7 +117,7 @@ def test_sixteen_flipped_bytes_in_a_chunk_are_reported_and_the_chunk_skipped(tmp
     path.write_bytes(data)
 
     expected = [i for n, chunk_ids in enumerate(per_chunk) if n != 2 for i in chunk_ids]
-    with caplog.at_level(logging.WARNING, logger="tactile_field_ros.msg_adapters.recording"):
+    with caplog.at_level(logging.WARNING, logger="tactile_field_ros_msg_adapters.recording"):
         rec = McapRecording(path)
     assert _indices(rec) == expected
     problem, *also = rec.problems()

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from tactile_field_ros.msg_adapters.recording import (
+from tactile_field_ros_msg_adapters.recording import (
     McapRecording,
     UnsupportedEncodingError,
     format_info,

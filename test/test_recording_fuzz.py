@@ -23,9 +23,9 @@ from pathlib import Path
 import numpy as np
 from mcap.opcode import Opcode
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.recording import McapRecorder, McapRecording, RecordingError, format_info, recover
-from tactile_field_ros.msg_adapters.recording.lexer import LexResult, lex_file
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.recording import McapRecorder, McapRecording, RecordingError, format_info, recover
+from tactile_field_ros_msg_adapters.recording.lexer import LexResult, lex_file
 
 SEED = 20261215
 CASES = 200  # about 8 s on an idle machine

@@ -16,8 +16,8 @@ from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 from rosbags.rosbag2 import Reader as RosbagsReader
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.recording import McapRecorder, open_recording
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.recording import McapRecorder, open_recording
 
 Time = ts.msg_class("builtin_interfaces/msg/Time")
 Header = ts.msg_class("std_msgs/msg/Header")
@@ -150,7 +150,7 @@ _FULL_DISK_PROBE = """
 import resource, signal, sys
 signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
 resource.setrlimit(resource.RLIMIT_FSIZE, (64 * 1024, 64 * 1024))
-from tactile_field_ros.msg_adapters.recording import McapRecorder
+from tactile_field_ros_msg_adapters.recording import McapRecorder
 path, chunk_size = sys.argv[1], int(sys.argv[2])
 rec = McapRecorder(path, chunk_size=chunk_size, compression="none")
 rec.add_topic("/data", "std_msgs/msg/String")

@@ -24,10 +24,10 @@ import yaml
 from ros2_support import RosProcess
 from rosbag2_support import START_TIMEOUT_S, replay_files, small_capture, start_rig, wait_subscribed
 
-from tactile_field_ros.cli import main as cli
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.recording.reader import open_recording
 from tactile_field_ros.types import VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.recording.reader import open_recording
+from tactile_field_ros_nodes.cli import main as cli
 
 KIND, SEED, GELSIGHT_FRAMES, GRID = "plant", 3, 60, 24
 FIELD_TYPE = "sensor_msgs/msg/PointCloud2"

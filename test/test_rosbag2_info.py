@@ -17,8 +17,8 @@ import pytest
 from ros2_support import run_bounded
 from rosbag2_support import info_figures, record_reference_bag, small_capture
 
-from tactile_field_ros.cli import main as cli
-from tactile_field_ros.jobs.demo import message_tour
+from tactile_field_ros_nodes.cli import main as cli
+from tactile_field_ros_nodes.jobs.demo import message_tour
 
 
 @pytest.fixture(scope="module")

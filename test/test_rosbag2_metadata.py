@@ -18,9 +18,9 @@ from mcap.reader import make_reader
 from ros2_support import RosProcess, run_bounded
 from rosbag2_support import REFERENCE_CUSTOM_DATA, REFERENCE_TOPICS, START_TIMEOUT_S, record_reference_bag
 
-from tactile_field_ros.msg_adapters import typestore as ts
-from tactile_field_ros.msg_adapters.recording import McapRecorder
-from tactile_field_ros.msg_adapters.recording.bag_metadata import (
+from tactile_field_ros_msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters.recording import McapRecorder
+from tactile_field_ros_msg_adapters.recording.bag_metadata import (
     ROSBAG2_METADATA_KEY,
     ROSBAG2_METADATA_NAME,
     TopicRecord,
@@ -28,8 +28,8 @@ from tactile_field_ros.msg_adapters.recording.bag_metadata import (
     bag_metadata_yaml,
     parse_bag_metadata,
 )
-from tactile_field_ros.msg_adapters.recording.qos import dump_qos_profiles, parse_qos_profiles, resolve_qos
-from tactile_field_ros.msg_adapters.recording.recover import recover
+from tactile_field_ros_msg_adapters.recording.qos import dump_qos_profiles, parse_qos_profiles, resolve_qos
+from tactile_field_ros_msg_adapters.recording.recover import recover
 
 Header = ts.msg_class("std_msgs/msg/Header")
 Time = ts.msg_class("builtin_interfaces/msg/Time")

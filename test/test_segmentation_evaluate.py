@@ -18,13 +18,13 @@ from scipy.spatial.transform import Rotation
 from tactile_field_ros.evaluation.report import format_scene_table
 from tactile_field_ros.fusion import unit_cube_transform, voxel_centres
 from tactile_field_ros.geometry import Pose
-from tactile_field_ros.jobs.evaluate import EvalParams, evaluate, scene_inputs, synthetic_object
 from tactile_field_ros.model.dataset import ObjectSample, read_manifest, write_dataset
-from tactile_field_ros.nodes.field_predictor import DEFAULT_CHECKPOINT
 from tactile_field_ros.synth.camera_sweep import evaluation_views
 from tactile_field_ros.synth.objects import make_object
 from tactile_field_ros.synth.render import d435_intrinsics, render_view
 from tactile_field_ros.types import ValidationError
+from tactile_field_ros_nodes.field_predictor import DEFAULT_CHECKPOINT
+from tactile_field_ros_nodes.jobs.evaluate import EvalParams, evaluate, scene_inputs, synthetic_object
 
 SIZE, GRID, VIEWS = 64, 16, 2
 OBJECTS = (("plant", 221), ("light", 222), ("heavy", 223), ("heavy", 224))  # held out: not in the shipped data
@@ -105,7 +105,7 @@ def test_scene_rows_are_skipped_with_the_reason(dataset, tmp_path) -> None:
 
 
 def test_command_prints_the_scene_table(dataset, tmp_path, capsys) -> None:
-    from tactile_field_ros.cli import main as cli
+    from tactile_field_ros_nodes.cli import main as cli
 
     assert cli(["evaluate", str(DEFAULT_CHECKPOINT), str(dataset), "--out", str(tmp_path / "cli"), "--baseline",
                 "none", "--views", "1", "--objects", "1", "--workers", "1", "--quiet"]) == 0

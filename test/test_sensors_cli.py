@@ -9,12 +9,12 @@ import json
 import numpy as np
 import pytest
 
-from tactile_field_ros.cli import main
-from tactile_field_ros.jobs.gelsight_frames import read_frames, recording_metadata
 from tactile_field_ros.sensors.calibration import GelSightCalibration
 from tactile_field_ros.sensors.calibration_data import METADATA_KEY
 from tactile_field_ros.sensors.classical import ClassicalPressureEstimator
 from tactile_field_ros.sensors.learned import LearnedPressureEstimator, config_path
+from tactile_field_ros_nodes.cli import main
+from tactile_field_ros_nodes.jobs.gelsight_frames import read_frames, recording_metadata
 
 
 def test_calibrate_from_synthetic_ball_recording(tmp_path, capsys):
@@ -69,8 +69,8 @@ def ball_frames():
 
 
 def _session_recording(path, ball_frames, **meta_changes):
-    from tactile_field_ros.jobs.capture import record_stream
     from tactile_field_ros.sensors.calibration_data import calibration_stream
+    from tactile_field_ros_nodes.jobs.capture import record_stream
 
     frames, meta = ball_frames
     meta = meta_changes.pop("replace") if "replace" in meta_changes else {**meta, **meta_changes}

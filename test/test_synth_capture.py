@@ -123,7 +123,7 @@ def test_contact_points_lie_on_the_object_surface_within_pose_noise(mug_capture)
 
 
 def test_recording_through_the_local_host_is_byte_identical(tmp_path):
-    capture = pytest.importorskip("tactile_field_ros.jobs.capture")
+    capture = pytest.importorskip("tactile_field_ros_nodes.jobs.capture")
     small = dict(views=2, image_width=24, image_height=18, gelsight_frames=22)
     digests = []
     for run in ("a", "b"):

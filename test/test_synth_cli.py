@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-cli = pytest.importorskip("tactile_field_ros.cli")
+cli = pytest.importorskip("tactile_field_ros_nodes.cli")
 
 
 def test_synth_help_lists_its_options(capsys):
@@ -68,12 +68,12 @@ def test_synth_streams_a_billion_objects_one_at_a_time(tmp_path):
     import time
     from pathlib import Path
 
-    from tactile_field_ros.msg_adapters.recording.reader import open_recording
+    from tactile_field_ros_msg_adapters.recording.reader import open_recording
 
     repo = Path(__file__).resolve().parents[1]
     out = tmp_path / "out"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "tactile_field_ros.cli", "synth", "--objects", "1000000000", "--out", str(out),
+        [sys.executable, "-m", "tactile_field_ros_nodes.cli", "synth", "--objects", "1000000000", "--out", str(out),
          "--views", "2", "--gelsight-frames", "22", "--width", "32", "--height", "24", "--quiet"],
         cwd=repo, env={**os.environ, "PYTHONPATH": str(repo)}, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         # SIGINT as a terminal's Ctrl-C gives it, even where the suite runs as a background job (such a job

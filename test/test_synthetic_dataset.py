@@ -13,12 +13,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tactile_field_ros.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
-from tactile_field_ros.jobs.synthetic_dataset import ROUTES, SyntheticDatasetParams, assemble, build_samples, sample_dir
 from tactile_field_ros.model.dataset import TactileFieldDataset, load_object, read_manifest
 from tactile_field_ros.synth.population import build_member
 from tactile_field_ros.synth.rebuild import object_from_metadata
 from tactile_field_ros.validation import ValidationError
+from tactile_field_ros_nodes.jobs.calibrate_gelsight import calibrate_from_recording, record_synthetic_ball_session
+from tactile_field_ros_nodes.jobs.synthetic_dataset import (
+    ROUTES,
+    SyntheticDatasetParams,
+    assemble,
+    build_samples,
+    sample_dir,
+)
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from mcap_ros2._dynamic import generate_dynamic
 
-from tactile_field_ros.msg_adapters import typestore as ts
+from tactile_field_ros_msg_adapters import typestore as ts
 
 
 def test_serialize_matches_rosbags_upstream_vectors(external_dir):

@@ -17,12 +17,12 @@ from typing import Any
 import pytest
 import yaml
 
-from tactile_field_ros.jobs.demo import message_tour
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.convert.field import FIELD_CHANNEL
-from tactile_field_ros.msg_adapters.recording.reader import open_recording
-from tactile_field_ros.nodes.field_predictor import VIEW_FRAME
-from tactile_field_ros.nodes.graph import COMPONENTS, component_class
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.convert.field import FIELD_CHANNEL
+from tactile_field_ros_msg_adapters.recording.reader import open_recording
+from tactile_field_ros_nodes.field_predictor import VIEW_FRAME
+from tactile_field_ros_nodes.graph import COMPONENTS, component_class
+from tactile_field_ros_nodes.jobs.demo import message_tour
 
 RVIZ_CONFIG = Path(__file__).resolve().parents[1] / "rviz" / "tactile_field.rviz"
 FOXGLOVE_LAYOUT = Path(__file__).resolve().parents[1] / "foxglove" / "tactile_field.json"

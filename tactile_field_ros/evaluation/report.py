@@ -3,7 +3,7 @@
 """The paper's Table I from per-view metrics: baselines as fields, averaging, ratios and the text table.
 
 Everything here works on arrays and dicts (no recordings, no checkpoints), so
-``tactile_field_ros/jobs/evaluate.py`` only has to produce fields. Averaging follows the paper: every
+``nodes/jobs/evaluate.py`` only has to produce fields. Averaging follows the paper: every
 (object, view) pair counts once per tau, then the per-tau means are averaged over the tau list
 (Table I: "averaged across all threshold values").
 """

@@ -142,7 +142,12 @@ def load_checkpoint(path: str | os.PathLike[str], device: str | torch.device = "
         model = TactileLRM(config)
     expected = model.state_dict()
     check_state_dict(state, expected, f"checkpoint {weights}")
-    model.load_state_dict({k: v.to(expected[k].dtype) for k, v in state.items()}, strict=True, assign=True)
+    # Each tensor gets its own allocation: views into the file's buffer are not 64-byte aligned, and the
+    # vectorised kernels then round differently, so the loaded model would not reproduce the saved one's
+    # output bit for bit (measured: 1e-7 differences on this machine's AMD EPYC).
+    owned = {k: state[k].to(expected[k].dtype).clone(memory_format=torch.contiguous_format) for k in list(state)}
+    del state
+    model.load_state_dict(owned, strict=True, assign=True)
     return model.to(target), meta
 
 

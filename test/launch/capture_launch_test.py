@@ -26,17 +26,17 @@ from launch import LaunchDescription
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 
-from tactile_field_ros.jobs.fuse import recording_metadata
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.recording.reader import open_recording
-from tactile_field_ros.msg_adapters.typestore import msg_class
-from tactile_field_ros.nodes.camera import CameraNode
-from tactile_field_ros.nodes.gelsight import GelSightNode
-from tactile_field_ros.nodes.mocap_relay import MocapRelayNode
-from tactile_field_ros.nodes.rclpy_host import qos_profile
-from tactile_field_ros.nodes.tactile_fusion import TactileFusionNode
 from tactile_field_ros.sensors.natnet import NatNetFrame, NatNetRigidBody, encode_frame_of_data
 from tactile_field_ros.types import PoseSample, TactileCloud
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.recording.reader import open_recording
+from tactile_field_ros_msg_adapters.typestore import msg_class
+from tactile_field_ros_nodes.camera import CameraNode
+from tactile_field_ros_nodes.gelsight import GelSightNode
+from tactile_field_ros_nodes.jobs.fuse import recording_metadata
+from tactile_field_ros_nodes.mocap_relay import MocapRelayNode
+from tactile_field_ros_nodes.rclpy_host import qos_profile
+from tactile_field_ros_nodes.tactile_fusion import TactileFusionNode
 
 INPUTS = Path(os.environ.get("TACTILE_LAUNCH_INPUTS", "."))
 RECORDED = INPUTS / "recorded.mcap"

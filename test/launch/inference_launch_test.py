@@ -22,12 +22,12 @@ from launch import LaunchDescription
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.typestore import msg_class
-from tactile_field_ros.nodes.field_predictor import FieldPredictorNode
-from tactile_field_ros.nodes.planner import PlannerNode
-from tactile_field_ros.nodes.rclpy_host import qos_profile
 from tactile_field_ros.types import PlannedPath, VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.typestore import msg_class
+from tactile_field_ros_nodes.field_predictor import FieldPredictorNode
+from tactile_field_ros_nodes.planner import PlannerNode
+from tactile_field_ros_nodes.rclpy_host import qos_profile
 
 #: torch start-up and one prediction on a loaded 2-core machine, then planning.
 DEADLINE_S = 150.0

@@ -20,11 +20,11 @@ from launch import LaunchDescription
 from launch_ros.actions import Node
 from rcl_interfaces.srv import DescribeParameters
 
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.typestore import msg_class
-from tactile_field_ros.nodes.planner import PlannerNode
-from tactile_field_ros.nodes.rclpy_host import qos_profile
 from tactile_field_ros.types import PlannedPath, VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.typestore import msg_class
+from tactile_field_ros_nodes.planner import PlannerNode
+from tactile_field_ros_nodes.rclpy_host import qos_profile
 
 TAU = 0.09
 DEADLINE_S = 60.0

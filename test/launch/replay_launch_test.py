@@ -23,11 +23,11 @@ from launch import LaunchDescription
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 
-from tactile_field_ros.msg_adapters import registry
-from tactile_field_ros.msg_adapters.typestore import msg_class
-from tactile_field_ros.nodes.rclpy_host import qos_profile
-from tactile_field_ros.nodes.tactile_fusion import TactileFusionNode
 from tactile_field_ros.types import VoxelGrid
+from tactile_field_ros_msg_adapters import registry
+from tactile_field_ros_msg_adapters.typestore import msg_class
+from tactile_field_ros_nodes.rclpy_host import qos_profile
+from tactile_field_ros_nodes.tactile_fusion import TactileFusionNode
 
 INPUTS = Path(os.environ.get("TACTILE_LAUNCH_INPUTS", "."))
 FIELD_DEADLINE_S = 90.0

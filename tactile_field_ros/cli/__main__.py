@@ -1,9 +1,0 @@
-# Copyright 2026 The tactile_field_ros Authors
-# SPDX-License-Identifier: Apache-2.0
-"""``python -m tactile_field_ros.cli`` runs the ``tactile-field`` tool."""
-
-import sys
-
-from tactile_field_ros.cli import main
-
-sys.exit(main())
