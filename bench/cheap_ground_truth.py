@@ -47,6 +47,7 @@ from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.sensors.estimator_error import DEFAULT_MODEL_PATH, load_error_model
 from tactile_field_ros.synth.capture import CaptureConfig, capture_events, plan_capture
 from tactile_field_ros.synth.objects import iter_objects
+from tactile_field_ros.validation import ValidationError
 from tactile_field_ros_nodes.jobs.cheap_truth import cheap_truth_field, measure_error_model
 
 TAUS = (0.05, 0.1, 0.3)
@@ -111,7 +112,11 @@ def full_route(job: dict, plan) -> tuple[dict, np.ndarray]:
     t0 = time.perf_counter()
     record_stream(capture_events(plan), rec, plan.metadata(), overwrite=True)
     t_record = time.perf_counter() - t0
-    full = fuse_recording(rec, calibration=job["calibration"], grid_size=job["grid"], progress=False)
+    try:
+        full = fuse_recording(rec, calibration=job["calibration"], grid_size=job["grid"], progress=False)
+    except ValidationError as exc:  # e.g. a light ball rolled off every press: no truth to compare against
+        rec.unlink()
+        return {"skipped": str(exc).replace(str(rec), name)}, None
     full_path = save_fused_field(full, folder / "fields" / f"{name}_full", picture=False)
     record = {"full_s": time.perf_counter() - t0, "full_record_s": t_record,
               "full_bytes": rec.stat().st_size + full_path.stat().st_size,
@@ -136,7 +141,16 @@ def run_object(job: dict) -> dict:
 
     t0 = time.perf_counter()
     seed = job["seed"] if mode == "sampled" else None
-    cheap = cheap_truth_field(plan, model=load_error_model(job["model"]), seed=seed, grid_size=job["grid"])
+    try:
+        cheap = cheap_truth_field(plan, model=load_error_model(job["model"]), seed=seed, grid_size=job["grid"])
+    except ValidationError as exc:
+        cheap, cheap_skipped = None, str(exc)
+    if full_values is None or cheap is None:
+        record = {"name": obj.name, "kind": obj.kind, "seed": job["seed"], "mode": mode,
+                  "skipped": full_record.get("skipped") or f"cheap route: {cheap_skipped}",
+                  "cheap_frames_fused": cheap.fusion.frames_fused if cheap is not None else 0}
+        _write_cache(folder, obj.name, mode, record)
+        return record
     suffix = "_cheap" if mode == "sampled" else f"_cheap_{mode}"
     cheap_path = save_fused_field(cheap, folder / "fields" / f"{obj.name}{suffix}", picture=False)
     t_cheap = time.perf_counter() - t0
@@ -145,14 +159,22 @@ def run_object(job: dict) -> dict:
               "frames": plan.gelsight_frame_count, "plan_s": t_plan, **full_record, "cheap_s": t_cheap,
               "cheap_bytes": cheap_path.stat().st_size, "cheap_frames_fused": cheap.fusion.frames_fused,
               **compare_fields(cheap.field.grid.values, full_values)}
-    cache = folder / "bench" / f"{obj.name}.{mode}.json"
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    cache.write_text(json.dumps(record, indent=1))
+    _write_cache(folder, obj.name, mode, record)
     return record
 
 
+def _write_cache(folder: Path, name: str, mode: str, record: dict) -> None:
+    cache = folder / "bench" / f"{name}.{mode}.json"
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    cache.write_text(json.dumps(record, indent=1))
+
+
 def print_row(r: dict) -> None:
-    """One object's line of the table."""
+    """One object's line of the table (a skipped object: why, and what the cheap route fused)."""
+    if "skipped" in r:
+        print(f"{r['name']:28s} SKIPPED, not in the totals: {r['skipped']} (cheap route fused "
+              f"{r['cheap_frames_fused']} frames)", flush=True)
+        return
     ious = " ".join(f"{iou(r[f'inter_{t}'], r[f'union_{t}']):6.3f}" for t in TAUS)
     mae = r["abs_err_sum"] / r["touched_voxels"] if r["touched_voxels"] else 0.0
     print(f"{r['name']:28s} {ious}  {mae:6.4f}  {r['plan_s']:5.1f} {r['full_s']:6.1f} {r['cheap_s']:6.1f} "
@@ -161,7 +183,11 @@ def print_row(r: dict) -> None:
 
 
 def print_total(rows: list[dict]) -> None:
-    """Pooled figures and met / not met per goal."""
+    """Pooled figures and met / not met per goal, over the objects both routes fused."""
+    skipped = [r["name"] for r in rows if "skipped" in r]
+    rows = [r for r in rows if "skipped" not in r]
+    if skipped:
+        print(f"{len(skipped)} object(s) skipped, not in the totals: {', '.join(skipped)}")
     ious = {t: iou(sum(r[f"inter_{t}"] for r in rows), sum(r[f"union_{t}"] for r in rows)) for t in TAUS}
     mae = sum(r["abs_err_sum"] for r in rows) / max(sum(r["touched_voxels"] for r in rows), 1)
     full_s, cheap_s = sum(r["full_s"] for r in rows), sum(r["cheap_s"] for r in rows)
