@@ -30,7 +30,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--views", type=int, default=24, help="rendered views per object (default 24)")
     p.add_argument("--image-size", type=int, default=64, help="square network input size (default 64)")
     p.add_argument("--grid", type=int, default=100, help="ground-truth voxels per axis (default 100)")
-    p.add_argument("--gelsight-frames", type=int, default=2000, help="GelSight frames per capture (default 2000)")
+    p.add_argument("--gelsight-frames", type=int, default=None,
+                   help="GelSight frames per capture (default: the paper's campaign size, as `synth` records)")
     p.add_argument("--population-seed", type=int, default=0, help="which population (default 0)")
     p.add_argument("--workers", type=int, default=1, help="parallel processes (default 1)")
     p.add_argument("--assemble-only", action="store_true", help="build nothing; write OUT/dataset from the samples")
@@ -45,10 +46,11 @@ def run(args: argparse.Namespace) -> int:
     from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParams, assemble, build_samples
 
     check_output_dir(args.out)
+    frames = {} if args.gelsight_frames is None else {"gelsight_frames": args.gelsight_frames}
     params = SyntheticDatasetParams(train=args.train, validation=args.validation, test=args.test,
                                     calibration=args.calibration, views=args.views, image_size=args.image_size,
-                                    grid_size=args.grid, gelsight_frames=args.gelsight_frames,
-                                    population_seed=args.population_seed, workers=args.workers)
+                                    grid_size=args.grid, population_seed=args.population_seed, workers=args.workers,
+                                    **frames)
     if args.calibration:  # read once up front: a bad file is one error before any object is built
         GelSightCalibration.load(args.calibration)
     if not args.assemble_only:

@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from tactile_field_ros.model.dataset import SPLITS, ObjectSample, load_object, read_manifest, write_dataset
+from tactile_field_ros.synth.capture import CaptureConfig
 from tactile_field_ros.validation import ValidationError
 
 #: The ground-truth route of each split: judged splits always take the full route.
@@ -57,7 +58,10 @@ class SyntheticDatasetParams:
     views: int = 24
     image_size: int = 64
     grid_size: int = 100
-    gelsight_frames: int = 2000
+    # The paper's campaign size (CaptureConfig's default): at 2000 frames a fused field touches 11 % of a
+    # validation object's surface and caps an image-only predictor at IoU 0.26; at 7000, 27 % and 0.37
+    # (bench/press_coverage.py), and the cheap route still meets its agreement goals (bench/cheap_ground_truth.py).
+    gelsight_frames: int = CaptureConfig.gelsight_frames
     population_seed: int = 0
     workers: int = 1
     background: str = "white"
@@ -89,9 +93,7 @@ def sample_dir(out: Path, split: str, name: str) -> Path:
     return out / "samples" / split / name
 
 
-def _capture_config(params: SyntheticDatasetParams, obj: Any) -> Any:
-    from tactile_field_ros.synth.capture import CaptureConfig
-
+def _capture_config(params: SyntheticDatasetParams, obj: Any) -> CaptureConfig:
     return CaptureConfig(seed=int(obj.seed), views=CAPTURE_VIEWS, gelsight_frames=params.gelsight_frames,
                          image_width=CAPTURE_IMAGE[0], image_height=CAPTURE_IMAGE[1])
 
