@@ -141,13 +141,14 @@ def run_object(job: dict) -> dict:
 
     t0 = time.perf_counter()
     seed = job["seed"] if mode == "sampled" else None
+    cheap, cheap_error = None, ""
     try:
         cheap = cheap_truth_field(plan, model=load_error_model(job["model"]), seed=seed, grid_size=job["grid"])
     except ValidationError as exc:
-        cheap, cheap_skipped = None, str(exc)
+        cheap_error = f"cheap route: {exc}"
     if full_values is None or cheap is None:
         record = {"name": obj.name, "kind": obj.kind, "seed": job["seed"], "mode": mode,
-                  "skipped": full_record.get("skipped") or f"cheap route: {cheap_skipped}",
+                  "skipped": full_record.get("skipped") or cheap_error,
                   "cheap_frames_fused": cheap.fusion.frames_fused if cheap is not None else 0}
         _write_cache(folder, obj.name, mode, record)
         return record
