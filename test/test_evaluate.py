@@ -168,3 +168,23 @@ def test_bad_input_is_refused(toy, tmp_path) -> None:
                  progress=False)
     with pytest.raises(ValidationError, match="views"):
         EvalParams(views=0)
+
+
+def test_split_chooses_the_objects_scored(toy, tmp_path) -> None:
+    """Recipes are chosen on validation objects with the same command that scores the held-out ones once."""
+    import dataclasses
+
+    root, (ours, base) = toy
+    samples = toy_object_samples(6, views=3, image_size=16, grid=(16, 16, 16), test_fraction=0.34)
+    samples = [dataclasses.replace(s, split="validation") if s.split == "test" else s for s in samples]
+    write_dataset(tmp_path / "val_ds", samples, progress=False)
+    params = EvalParams(baseline=str(base), views=1, taus=TAUS, workers=1, occupancy_sigma=3.0, field_files=False,
+                        split="validation", scene_segmentation="none")
+    report = evaluate(ours, tmp_path / "val_ds", tmp_path / "ev", params, progress=False)
+    assert report["split"] == "validation"
+    assert report["objects"] == [s.object_id for s in samples if s.split == "validation"]
+    with pytest.raises(ValidationError, match="no test objects"):
+        evaluate(ours, tmp_path / "val_ds", tmp_path / "ev_t", dataclasses.replace(params, split="test"),
+                 progress=False)
+    with pytest.raises(ValidationError, match="split"):
+        EvalParams(split="train")

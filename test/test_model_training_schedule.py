@@ -58,3 +58,22 @@ def test_training_applies_factors_and_resumes(tmp_path) -> None:
     rows = [json.loads(x) for x in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
     assert rows[-1]["step"] == 3
 
+
+
+def test_checkpoints_by_wall_clock_within_an_epoch_and_resume_keeps_the_clock(tmp_path) -> None:
+    """A long epoch still leaves a recent checkpoint, and a resumed time-scheduled run continues its budget."""
+    write_dataset(tmp_path / "ds", toy_object_samples(3, views=3, image_size=16, grid=(8, 8, 8)), progress=False)
+    cfg = {"dataset": str(tmp_path / "ds"), "out_dir": str(tmp_path / "run"), "model": MICRO, "epochs": 1,
+           "batch_size": 1, "patch_size": 8, "voxel_samples": 64, "freeze": [], "progress": False, "num_threads": 1,
+           "lr": 1e-3, "lr_min": 1e-5, "lr_schedule": "time", "max_minutes": 10.0, "max_steps": 3,
+           "checkpoint_minutes": 1e-9, "keep_checkpoints": True, "name": "m"}
+    train(cfg)
+    ckpts = sorted(p.name for p in (tmp_path / "run" / "checkpoints").glob("step_*.json"))
+    assert ckpts == ["step_0000001.json", "step_0000002.json", "step_0000003.json"]  # mid-epoch: the epoch has 6 steps
+    first = json.loads((tmp_path / "run" / "checkpoints" / "last.json").read_text())["train_state"]
+    assert first["step"] == 3 and first["elapsed_s"] > 0
+    train({**cfg, "max_steps": 4, "resume": True, "checkpoint_minutes": None})
+    rows = [json.loads(x) for x in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    assert rows[-1]["step"] == 4 and rows[-1]["time_s"] > first["elapsed_s"]
+    with pytest.raises(ValidationError, match="checkpoint_minutes"):
+        load_train_config({"dataset": "d", "out_dir": "o", "checkpoint_minutes": 0})

@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 
 from tactile_field_ros_nodes.cli._args import check_like_parameter, finite_float
-from tactile_field_ros_nodes.jobs.evaluate import DEFAULT_BASELINE, DEFAULT_OURS, SCENE_SEGMENTATIONS
+from tactile_field_ros_nodes.jobs.evaluate import DEFAULT_BASELINE, DEFAULT_OURS, EVAL_SPLITS, SCENE_SEGMENTATIONS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -29,6 +29,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="photometric-only checkpoint (default: the shipped one); 'none' to skip it")
     p.add_argument("--views", type=int, default=120, help="input views per held-out object (default 120)")
     p.add_argument("--objects", type=int, default=None, help="only the first N held-out objects")
+    p.add_argument("--split", default="test", choices=EVAL_SPLITS,
+                   help="objects to score: validation while choosing a recipe, test (the held-out objects, "
+                        "default) once per shipped model")
     p.add_argument("--taus", type=finite_float, nargs="+", default=None,
                    help="interaction thresholds (default: EVAL_TAUS)")
     p.add_argument("--occupancy-sigma", type=finite_float, default=None,
@@ -51,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
 
     params = EvalParams(baseline=None if args.baseline.lower() == "none" else args.baseline, views=args.views,
                         taus=tuple(args.taus) if args.taus else EVAL_TAUS, occupancy_sigma=args.occupancy_sigma,
-                        exact=args.exact, workers=args.workers, objects=args.objects,
+                        exact=args.exact, workers=args.workers, objects=args.objects, split=args.split,
                         scene_segmentation=args.scene_segmentation)
     check_output_dir(args.out)
     if args.objects is not None and args.objects < 1:

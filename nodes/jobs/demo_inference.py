@@ -28,6 +28,27 @@ def _transform(meta: dict[str, Any]) -> UnitCubeTransform:
     return UnitCubeTransform(np.asarray(meta["unit_cube_center_m"]), float(meta["unit_cube_scale_per_m"]))
 
 
+def shipped_held_out_summary(checkpoint: Path = DEFAULT_CHECKPOINT) -> str:
+    """One line on how the shipped model scores on its held-out objects, from the report shipped beside it.
+
+    The demo's own objects are few and drawn from the training designs; a user judging the model needs the
+    held-out figures it was shipped with, and the photometric-only baseline's beside them.
+    """
+    import json
+
+    report_path = checkpoint.parent / "evaluation" / "metrics.json"
+    if not report_path.is_file():
+        return f"no held-out report beside the shipped model ({report_path} is missing)"
+    report = json.loads(report_path.read_text())
+    cells = []
+    for method in ("ours", "photometric_only", "gt_occupancy"):
+        if method in report:
+            m = report[method]["mean"]
+            cells.append(f"{method} IoU {m['iou']:.3f} / Chamfer {m['chamfer']:.3f} / F1 {m['f1']:.3f}")
+    return (f"shipped model on {len(report['objects'])} held-out objects x {report['views_per_object']} views "
+            f"(tau-averaged): " + "; ".join(cells))
+
+
 def prediction_stage(recordings: list[Path], field_files: list[Path], out: Path, s: Any) -> dict[str, Any]:
     """Predict each object's field from one segmented view with the shipped model; metrics over tau."""
     from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
@@ -38,6 +59,7 @@ def prediction_stage(recordings: list[Path], field_files: list[Path], out: Path,
 
     out.mkdir(parents=True, exist_ok=True)
     model, _ = load_checkpoint(DEFAULT_CHECKPOINT)
+    _say(f"      {shipped_held_out_summary()}")
     size = int(model.config.image_size)
     results: dict[str, Any] = {}
     for rec, ffile in zip(recordings, field_files):

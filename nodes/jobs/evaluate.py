@@ -56,6 +56,9 @@ DEFAULT_BASELINE = WEIGHTS_DIR / "tiny_photometric_only"
 METHODS = ("ours", "photometric_only", "gt_occupancy")
 SCENE_METHODS = ("ours_scene", "ours_scene_raw")
 SCENE_SEGMENTATIONS = ("none", "grabcut", "depth", "depth_grabcut")
+#: the dataset splits an evaluation may score, and how its figures name them
+SPLIT_NAMES = {"validation": "validation", "test": "held-out"}
+EVAL_SPLITS = tuple(SPLIT_NAMES)
 
 
 @dataclass
@@ -70,6 +73,7 @@ class EvalParams:
     exact: bool = False  # exact object-frame queries (4x slower) vs the resampled network grid
     workers: int = 2
     objects: int | None = None  # evaluate only the first N held-out objects (smoke runs)
+    split: str = "test"  # "validation" while choosing a recipe; "test" (held out) once per shipped model
     qualitative_rows: int = 8
     field_files: bool = True
     scene_segmentation: str = "grabcut"  # scene-background rows (synthetic held-out objects); SCENE_SEGMENTATIONS
@@ -83,6 +87,8 @@ class EvalParams:
                 raise ValidationError(f"{name}: must be a positive integer, got {v!r}")
         if not self.taus:
             raise ValidationError("taus: need at least one threshold")
+        if self.split not in EVAL_SPLITS:
+            raise ValidationError(f"split: expected one of {EVAL_SPLITS}, got {self.split!r}")
         self.taus = tuple(float(t) for t in self.taus)
         if self.scene_segmentation not in SCENE_SEGMENTATIONS:
             raise ValidationError(f"scene_segmentation: expected one of {SCENE_SEGMENTATIONS}, "
@@ -291,11 +297,11 @@ def evaluate(checkpoint: str | os.PathLike[str], dataset: str | os.PathLike[str]
         if stem is not None and not Path(stem + ".safetensors").is_file():
             raise ValidationError(f"{name}: no checkpoint at {stem}.safetensors")
     manifest = read_manifest(dataset)
-    entries = [o for o in manifest["objects"] if o["split"] == "test"]
+    entries = [o for o in manifest["objects"] if o["split"] == params.split]
     if params.objects is not None:
         entries = entries[:params.objects]
     if not entries:
-        raise ValidationError(f"dataset {dataset}: no held-out (test) objects")
+        raise ValidationError(f"dataset {dataset}: no {params.split} objects")
     n_views = min(params.views, int(manifest["views"]))
     # evenly spread over the stored views (the evaluation sphere is ordered by elevation)
     views = sorted({int(v) for v in np.linspace(0, int(manifest["views"]) - 1, n_views).round()})
@@ -350,7 +356,7 @@ def evaluate(checkpoint: str | os.PathLike[str], dataset: str | os.PathLike[str]
     summary = acc.summary()
     figures = [str(plot_metrics_vs_tau({m: summary[m]["per_tau"] for m in METHODS if m in summary},
                                        out / "metrics_vs_tau.png",
-                                       title=f"{len(entries)} held-out objects x {n_views} views"))]
+                                       title=f"{len(entries)} {SPLIT_NAMES[params.split]} objects x {n_views} views"))]
     if rows:
         # voxels above the lowest tau only: a network's softplus density is never exactly 0, and at
         # min_value 0 the figure showed the shell of its faint haze filling the box instead of the field
@@ -359,6 +365,7 @@ def evaluate(checkpoint: str | os.PathLike[str], dataset: str | os.PathLike[str]
         **json_ready(summary),
         "taus": list(params.taus),
         "table1": format_table1(summary),
+        "split": params.split,
         "objects": [e["id"] for e in entries],
         "views_per_object": n_views,
         "per_object": per_object,

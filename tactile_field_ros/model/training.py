@@ -79,6 +79,7 @@ class TrainConfig:
     max_minutes: float | None = None  # wall-clock budget; stops after the step that exceeds it
     lr_schedule: str = "steps"  # "steps": cosine over the planned steps; "time": cosine over max_minutes of wall time
     checkpoint_every: int = 1  # epochs
+    checkpoint_minutes: float | None = None  # also checkpoint after every this many minutes of training
     keep_checkpoints: bool = False  # also keep every checkpoint as checkpoints/step_<step> (learning curves)
     views: list[int] | None = None  # source views of every training object (None: all; [0]: one view)
     resume: bool | str = False  # True: out_dir/checkpoints/last; or an explicit checkpoint
@@ -99,6 +100,8 @@ class TrainConfig:
             raise ValidationError(f"train config lr_schedule: expected 'steps' or 'time', got {self.lr_schedule!r}")
         if self.lr_schedule == "time" and not (self.max_minutes and self.max_minutes > 0):
             raise ValidationError("train config lr_schedule: 'time' needs a positive max_minutes")
+        if self.checkpoint_minutes is not None and not self.checkpoint_minutes > 0:
+            raise ValidationError(f"train config checkpoint_minutes: must be positive, got {self.checkpoint_minutes!r}")
         if not (self.lr > 0 and 0 < self.lr_min <= self.lr):
             raise ValidationError(f"train config lr/lr_min: need 0 < lr_min <= lr, got {self.lr}, {self.lr_min}")
         if self.views is not None:
@@ -355,7 +358,17 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
     log_path = out_dir / "metrics.jsonl"
     step = int(train_state["step"])
     start_epoch = int(train_state["epoch"])
-    t_start = time.monotonic()
+    # a resumed run continues its wall clock, so a time-based schedule and budget pick up where they stopped
+    t_start = time.monotonic() - float(train_state.get("elapsed_s", 0.0))
+    last_save = time.monotonic()
+
+    def save_last(epoch_done: int) -> None:
+        state = {"epoch": epoch_done, "step": step, "mode": cfg.mode,
+                 "elapsed_s": round(time.monotonic() - t_start, 3)}
+        save_checkpoint(ckpt_dir / "last", model, optimizer=optimizer, train_state=state)
+        if cfg.keep_checkpoints:  # weights only: a learning curve reads them, a resume uses last
+            save_checkpoint(ckpt_dir / f"step_{step:07d}", model, train_state=state)
+
     bar = tqdm(total=total_steps, initial=step, desc=f"train[{cfg.mode}]", unit="step",
                disable=not (is_main and cfg.progress))
     stop = step >= total_steps
@@ -416,12 +429,13 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
             if step >= total_steps or out_of_time:
                 stop = True
                 break
+            if is_main and cfg.checkpoint_minutes and time.monotonic() - last_save > 60 * cfg.checkpoint_minutes:
+                save_last(epoch)  # mid-epoch: a resume replays this epoch's order from its start
+                last_save = time.monotonic()
         done_epoch = epoch + (0 if stop and step % steps_per_epoch else 1)
         if is_main and ((epoch + 1) % cfg.checkpoint_every == 0 or stop):
-            state = {"epoch": done_epoch, "step": step, "mode": cfg.mode}
-            save_checkpoint(ckpt_dir / "last", model, optimizer=optimizer, train_state=state)
-            if cfg.keep_checkpoints:  # weights only: a learning curve reads them, a resume uses last
-                save_checkpoint(ckpt_dir / f"step_{step:07d}", model, train_state=state)
+            save_last(done_epoch)
+            last_save = time.monotonic()
     bar.close()
     final = out_dir / cfg.name
     if is_main:
