@@ -9,7 +9,7 @@ import json
 import pytest
 import torch
 
-from tactile_field_ros.model.checkpoint import load_checkpoint
+from tactile_field_ros.model.checkpoint import load_checkpoint, save_checkpoint
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import write_dataset
 from tactile_field_ros.model.network import TactileLRM
@@ -53,12 +53,23 @@ def test_triplane_upsample_makes_finer_planes_from_the_same_tokens():
         get_config({**MICRO, "triplane_upsample": 0})
 
 
-def test_shipped_checkpoints_load_with_the_x2_upsampler():
+def test_a_checkpoint_without_the_upsample_key_loads_with_the_x2_upsampler(tmp_path):
+    """Checkpoints written before ``triplane_upsample`` existed keep loading as the x2 networks they were."""
+    stem = save_checkpoint(tmp_path / "old", TactileLRM(get_config(MICRO))).with_suffix("")
+    meta = json.loads(stem.with_suffix(".json").read_text())
+    meta["model"].pop("triplane_upsample", None)
+    stem.with_suffix(".json").write_text(json.dumps(meta))
+    model, _ = load_checkpoint(stem)
+    assert model.config.triplane_upsample == 2 and tuple(model.upsampler.weight.shape[2:]) == (2, 2)
+
+
+def test_shipped_checkpoints_load_with_the_upsampler_they_name():
     for name in ("tiny_tactile", "tiny_photometric_only"):
         stem = model_weights_dir() / name
-        assert "triplane_upsample" not in json.loads(stem.with_suffix(".json").read_text())["model"]
+        named = json.loads(stem.with_suffix(".json").read_text())["model"].get("triplane_upsample", 2)
         model, _ = load_checkpoint(stem)
-        assert model.config.triplane_upsample == 2 and tuple(model.upsampler.weight.shape[2:]) == (2, 2)
+        assert model.config.triplane_upsample == named
+        assert tuple(model.upsampler.weight.shape[2:]) == (named, named)
 
 
 def test_views_restrict_the_source_views(toy_dir, tmp_path):
