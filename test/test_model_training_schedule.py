@@ -77,3 +77,9 @@ def test_checkpoints_by_wall_clock_within_an_epoch_and_resume_keeps_the_clock(tm
     assert rows[-1]["step"] == 4 and rows[-1]["time_s"] > first["elapsed_s"]
     with pytest.raises(ValidationError, match="checkpoint_minutes"):
         load_train_config({"dataset": "d", "out_dir": "o", "checkpoint_minutes": 0})
+    last = tmp_path / "run" / "checkpoints" / "last.json"
+    meta = json.loads(last.read_text())
+    meta["train_state"]["elapsed_s"] = "soon"
+    last.write_text(json.dumps(meta))
+    with pytest.raises(ValidationError, match="elapsed_s must be a finite number"):
+        train({**cfg, "max_steps": 5, "resume": True})

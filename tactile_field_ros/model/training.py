@@ -283,6 +283,15 @@ def _dist_env() -> tuple[int, int, int]:
             int(os.environ.get("LOCAL_RANK", 0)))
 
 
+def _resumed_elapsed_s(train_state: dict[str, Any], source: Path | None) -> float:
+    """The wall-clock seconds a resumed run had trained (0 for a fresh one); a damaged value is named."""
+    value = train_state.get("elapsed_s", 0.0)
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value < 0:
+        raise ValidationError(f"checkpoint {source}: train_state elapsed_s must be a finite number of seconds "
+                              f">= 0, got {value!r}")
+    return float(value)
+
+
 def train(config: str | os.PathLike[str] | dict[str, Any] | TrainConfig) -> Path:
     """Train as configured; returns the final checkpoint's ``.safetensors`` path (written by rank 0)."""
     cfg = config if isinstance(config, TrainConfig) else load_train_config(config)
@@ -359,7 +368,7 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
     step = int(train_state["step"])
     start_epoch = int(train_state["epoch"])
     # a resumed run continues its wall clock, so a time-based schedule and budget pick up where they stopped
-    t_start = time.monotonic() - float(train_state.get("elapsed_s", 0.0))
+    t_start = time.monotonic() - _resumed_elapsed_s(train_state, resume_from)
     last_save = time.monotonic()
 
     def save_last(epoch_done: int) -> None:
