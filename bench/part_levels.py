@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from learnability_scale import score_object  # noqa: E402  (a sibling bench script, not a package)
 
 from tactile_field_ros.evaluation.part_levels import PartLevel, level_rank_correlation  # noqa: E402
-from tactile_field_ros.model.checkpoint import load_checkpoint  # noqa: E402
+from tactile_field_ros.model.checkpoint import checkpoint_stem, load_checkpoint  # noqa: E402
 from tactile_field_ros.model.dataset import SPLITS, load_object, read_manifest  # noqa: E402
 
 SIZE_BINS = (0, 500, 2000)  # touched voxels: a cap or a leaf, a handle or a stem, a body
@@ -37,7 +37,7 @@ def main() -> None:
     ap.add_argument("--split", default="validation", choices=SPLITS)
     ap.add_argument("--views", type=int, nargs="+", default=[0, 7], help="source views averaged per object")
     args = ap.parse_args()
-    model, _ = load_checkpoint(args.checkpoint.removesuffix(".safetensors"))
+    model, _ = load_checkpoint(checkpoint_stem(args.checkpoint))
     entries = [o for o in read_manifest(args.dataset)["objects"] if o["split"] == args.split]
     if not entries:
         raise SystemExit(f"{args.dataset}: no {args.split} objects")

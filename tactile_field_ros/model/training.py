@@ -372,6 +372,8 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
     last_save = time.monotonic()
 
     def save_last(epoch_done: int) -> None:
+        nonlocal last_save
+        last_save = time.monotonic()
         state = {"epoch": epoch_done, "step": step, "mode": cfg.mode,
                  "elapsed_s": round(time.monotonic() - t_start, 3)}
         save_checkpoint(ckpt_dir / "last", model, optimizer=optimizer, train_state=state)
@@ -440,11 +442,9 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
                 break
             if is_main and cfg.checkpoint_minutes and time.monotonic() - last_save > 60 * cfg.checkpoint_minutes:
                 save_last(epoch)  # mid-epoch: a resume replays this epoch's order from its start
-                last_save = time.monotonic()
         done_epoch = epoch + (0 if stop and step % steps_per_epoch else 1)
         if is_main and ((epoch + 1) % cfg.checkpoint_every == 0 or stop):
             save_last(done_epoch)
-            last_save = time.monotonic()
     bar.close()
     final = out_dir / cfg.name
     if is_main:
