@@ -8,8 +8,15 @@ big and of which material, so a few templates give thousands of distinct part la
 
 * plants: a random pot (any of :func:`~tactile_field_ros.synth.objects.plants.pot_parts`' styles) and a
   random mix of foliage elements (stem clusters, grass tufts, broad leaves, succulent lobes, ...);
-* light: containers, boxes and shells with optional rims, lids, handles, inserts and soft contents;
-* heavy: stacks and assemblies of rigid blocks, discs and plates with optional softer pads or covers.
+* light: containers, boxes and shells with optional rims, lids, handles, inserts, caps and soft contents;
+* heavy: stacks and assemblies of rigid blocks, discs, plates, posts and legs with optional softer pads,
+  wraps or covers.
+
+The held-out templates (:data:`~tactile_field_ros.synth.population.HELD_OUT_TEMPLATES`) are designs no
+training template builds, but each of their element kinds (legs under a top, a soft band on a stiff core,
+a small hard cap) also appears in a training template of another design: a network cannot read the
+level of a kind of part it has never felt, so the test measures new compositions and shapes, not
+never-seen part kinds.
 
 Every object keeps at most :data:`MAX_PARTS` parts (ray casting cost grows with the part count) and is
 sized to stay inside :data:`WORKSPACE_MIN` .. :data:`WORKSPACE_MAX`, the range the hand-made designs span.
@@ -357,6 +364,31 @@ def bottle_set(rng: np.random.Generator) -> tuple[list[Part], str]:
     return parts, "bottles on a tray"
 
 
+def capped_jars(rng: np.random.Generator) -> tuple[list[Part], str]:
+    """One to three closed jars or tins with small hard caps and optional paper labels.
+
+    Teaches what a small stiff cap on a soft body feels like, on a design other than the held-out bottle set.
+    """
+    parts: list[Part] = []
+    n = int(rng.integers(1, 4))
+    for k in range(n):
+        r, h = uniform(rng, 0.02, 0.045), uniform(rng, 0.05, 0.14)
+        x = (k - (n - 1) / 2) * 0.1
+        tapered = rng.uniform() < 0.5
+        body: Node = Placed(Frustum(h / 2, r, r * uniform(rng, 0.7, 0.95)) if tapered else Cylinder(r, h / 2),
+                            (x, 0.0, h / 2))
+        parts.append(Part(f"jar_{k}", "body", body,
+                          _light_material(rng, f"jar_{k}", ("thin_plastic", "paper", "cardboard"))))
+        cap_r, cap_h = r * uniform(rng, 0.35, 0.8), uniform(rng, 0.004, 0.01)
+        cap = Placed(Cylinder(cap_r, cap_h), (x, 0.0, h + cap_h))
+        parts.append(Part(f"cap_{k}", "rim", cap, _light_material(rng, f"cap_{k}", ("hard_plastic", "rigid", "wood"))))
+        if not tapered and rng.uniform() < 0.5:
+            label = Subtract(Placed(Cylinder(r + 0.0015, h * uniform(rng, 0.15, 0.3)), (x, 0.0, h * 0.45)),
+                             Placed(Cylinder(r, h * 0.4), (x, 0.0, h * 0.45)))
+            parts.append(Part(f"label_{k}", "body", label, _light_material(rng, f"label_{k}", ("paper", "tissue"))))
+    return parts, "capped jars"
+
+
 # ----------------------------------------------------------------------------------------------- heavy
 _RIGID = ("rigid", "rigid", "wood", "hard_plastic")
 _PADS = ("cardboard", "thin_plastic", "paper", "tissue", "succulent")  # "succulent": a rubber-like pad class
@@ -493,13 +525,71 @@ def sleeved_cylinders(rng: np.random.Generator) -> tuple[list[Part], str]:
     return parts, "sleeved cylinders"
 
 
+def stool(rng: np.random.Generator) -> tuple[list[Part], str]:
+    """A rigid stool: three or four splayed legs, a round or square seat, an optional ring rail and cushion.
+
+    Thin stiff legs under a stiff top, on a design other than the held-out table frame.
+    """
+    n_legs = int(rng.integers(3, 5))
+    leg_h, leg_r = uniform(rng, 0.05, 0.14), uniform(rng, 0.005, 0.013)
+    seat_r = uniform(rng, 0.05, 0.12)
+    foot_r, top_r = seat_r * uniform(rng, 0.9, 1.15), seat_r * uniform(rng, 0.55, 0.8)
+    mat = _rigid(rng, "legs")
+    turn = uniform(rng, 0, 2 * np.pi)
+    parts = []
+    for i in range(n_legs):
+        a = turn + 2 * np.pi * i / n_legs
+        c, s = np.cos(a), np.sin(a)
+        leg = Capsule((foot_r * c, foot_r * s, leg_r), (top_r * c, top_r * s, leg_h), leg_r)
+        parts.append(Part(f"leg_{i}", "body", leg, mat))
+    t = uniform(rng, 0.006, 0.018)
+    seat: Node = (Cylinder(seat_r, t) if rng.uniform() < 0.5
+                  else Box((seat_r, seat_r * uniform(rng, 0.75, 1.0), t), rounding=0.003))
+    parts.append(Part("seat", "body", Placed(seat, (0.0, 0.0, leg_h + t)), _rigid(rng, "seat")))
+    if rng.uniform() < 0.5:
+        f = uniform(rng, 0.35, 0.6)
+        ring = Torus((foot_r + (top_r - foot_r) * f), leg_r * 0.8)
+        parts.append(Part("rail", "rim", Placed(ring, (0.0, 0.0, leg_h * f)), mat))
+    if rng.uniform() < 0.6:
+        ch = uniform(rng, 0.008, 0.025)
+        cushion = Placed(Ellipsoid((seat_r * 0.85, seat_r * 0.75, ch)), (0.0, 0.0, leg_h + 2 * t + ch * 0.7))
+        parts.append(Part("cushion", "foliage", cushion, _pad(rng, "cushion")))
+    return parts, "stool"
+
+
+def wrapped_posts(rng: np.random.Generator) -> tuple[list[Part], str]:
+    """One to three rigid square posts, each with a soft wrap around part of its height and an optional soft cap.
+
+    A soft band on a stiff core, on a design other than the held-out sleeved cylinders.
+    """
+    parts: list[Part] = []
+    n = int(rng.integers(1, 4))
+    for k in range(n):
+        a, h = uniform(rng, 0.02, 0.045), uniform(rng, 0.07, 0.2)
+        x = (k - (n - 1) / 2) * 0.11
+        turn = rotation_z(uniform(rng, -0.5, 0.5))
+        parts.append(Part(f"post_{k}", "body", Placed(Box((a, a, h / 2), rounding=0.002), (x, 0.0, h / 2), turn),
+                          _rigid(rng, f"post_{k}")))
+        band_h, band_z = h * uniform(rng, 0.1, 0.3), h * uniform(rng, 0.3, 0.7)
+        wrap = Subtract(Placed(Box((a + uniform(rng, 0.003, 0.01),) * 2 + (band_h,), rounding=0.002), (x, 0.0, band_z),
+                               turn),
+                        Placed(Box((a, a, band_h * 2)), (x, 0.0, band_z), turn))
+        parts.append(Part(f"wrap_{k}", "foliage", wrap, _pad(rng, f"wrap_{k}")))
+        if rng.uniform() < 0.5:
+            ct = uniform(rng, 0.004, 0.01)
+            parts.append(Part(f"top_{k}", "rim", Placed(Box((a * 0.9, a * 0.9, ct), rounding=0.002),
+                                                        (x, 0.0, h + ct), turn), _pad(rng, f"top_{k}")))
+    return parts, "wrapped posts"
+
+
 TEMPLATES: dict[str, dict[str, Template]] = {
     "plant": {"foliage_mix": foliage_mix, "leafy_stems": leafy_stems, "meadow": meadow,
               "succulent_bed": succulent_bed, "woody_shrub": woody_shrub, "trailing_mix": trailing_mix},
     "light": {"open_container": open_container, "closed_box": closed_box, "caddy": caddy, "soft_topped": soft_topped,
-              "stacked_containers": stacked_containers, "bottle_set": bottle_set},
+              "stacked_containers": stacked_containers, "bottle_set": bottle_set, "capped_jars": capped_jars},
     "heavy": {"block_stack": block_stack, "disc_stack": disc_stack, "plinth_column": plinth_column,
-              "padded_slab": padded_slab, "table_frame": table_frame, "sleeved_cylinders": sleeved_cylinders},
+              "padded_slab": padded_slab, "table_frame": table_frame, "sleeved_cylinders": sleeved_cylinders,
+              "stool": stool, "wrapped_posts": wrapped_posts},
 }
 
 
