@@ -39,8 +39,8 @@ SPLITS = ("train", "validation", "test")
 #: Hand-made designs only the held-out split uses.
 HELD_OUT_DESIGNS = {"plant": ("cactus", "fern", "tulip"), "light": ("lantern", "tray", "watering_can"),
                     "heavy": ("kettlebell", "statue", "vase")}
-#: Composed templates only the held-out split uses (new designs; their part kinds also appear in training
-#: templates of other designs, see :mod:`~tactile_field_ros.synth.objects.composed`).
+#: Composed templates only the held-out split uses (new designs; the part kinds of the light and heavy ones
+#: also appear in training templates of other designs, see :mod:`~tactile_field_ros.synth.objects.composed`).
 HELD_OUT_TEMPLATES = {"plant": ("trailing_mix", "woody_shrub"), "light": ("bottle_set", "stacked_containers"),
                       "heavy": ("sleeved_cylinders", "table_frame")}
 #: Share of objects built from a template (the rest from a hand-made design).

@@ -13,9 +13,10 @@ big and of which material, so a few templates give thousands of distinct part la
   wraps or covers.
 
 The held-out templates (:data:`~tactile_field_ros.synth.population.HELD_OUT_TEMPLATES`) are designs no
-training template builds, but each of their element kinds (legs under a top, a soft band on a stiff core,
-a small hard cap) also appears in a training template of another design: a network cannot read the
-level of a kind of part it has never felt, so the test measures new compositions and shapes, not
+training template builds. The part kinds of three of them also appear in training templates of other
+designs: the table frame's legs under a top (:func:`stool`), the sleeved cylinders' soft band on a stiff
+core (:func:`wrapped_posts`) and the bottle set's small hard caps (:func:`capped_jars`). A network cannot
+read the level of a kind of part it has never felt, so for these the test measures new designs, not
 never-seen part kinds.
 
 Every object keeps at most :data:`MAX_PARTS` parts (ray casting cost grows with the part count) and is
