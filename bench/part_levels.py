@@ -8,7 +8,7 @@ The held-out rankings of light and heavy objects came out inverted in the learni
 (``bench/learnability_scale.py``); this separates the two ways that can happen: within objects (small parts
 read wrong) or between objects (a design the network reads as empty while its truth is high).
 
-Usage: python bench/part_levels.py CHECKPOINT DATASET [--split validation] [--views 0 7]
+Usage: python bench/part_levels.py CHECKPOINT DATASET [--split validation] [--views 0 7] [--objects N]
 """
 
 from __future__ import annotations
@@ -36,18 +36,25 @@ def main() -> None:
     ap.add_argument("dataset", type=Path, help="dataset directory with part labels (synth-dataset)")
     ap.add_argument("--split", default="validation", choices=SPLITS)
     ap.add_argument("--views", type=int, nargs="+", default=[0, 7], help="source views averaged per object")
+    ap.add_argument("--objects", type=int, default=None,
+                    help="only the split's first N objects (a training split of hundreds takes long)")
     args = ap.parse_args()
+    if args.objects is not None and args.objects < 1:
+        raise SystemExit(f"--objects: expected a positive count, got {args.objects}")
     model, _ = load_checkpoint(checkpoint_stem(args.checkpoint))
     entries = [o for o in read_manifest(args.dataset)["objects"] if o["split"] == args.split]
     if not entries:
         raise SystemExit(f"{args.dataset}: no {args.split} objects")
+    entries = entries[:args.objects]
     rows: list[tuple[str, str, PartLevel]] = []
+    design_of: dict[str, str] = {}
     print(f"{'object':36s} {'part':>4s} {'true':>6s} {'pred':>6s} {'voxels':>7s}")
     for entry in entries:
         arrays = load_object(args.dataset, entry)
         if "part_labels" not in arrays:
             raise SystemExit(f"{entry['id']}: no part labels (build the dataset with synth-dataset)")
         _, parts = score_object(model, arrays, args.views)
+        design_of[entry["id"]] = str(entry.get("metadata", {}).get("design", "?"))
         for p in parts:
             rows.append((entry["id"], entry["kind"], p))
             print(f"{entry['id']:36s} {p.part:4d} {p.true_level:6.2f} {p.predicted_level:6.2f} {p.voxels:7d}")
@@ -64,6 +71,12 @@ def main() -> None:
     for oid in dict.fromkeys(r[0] for r in rows):
         ps = [r[2] for r in rows if r[0] == oid]
         print(f"  {oid:36s} {np.mean([p.true_level for p in ps]):.2f} {np.mean([p.predicted_level for p in ps]):.2f}")
+    print("\nper design: parts, mean true level, mean predicted level (a design read low on training objects is")
+    print("not fitted; read low only on held-out ones, it does not transfer)")
+    for design in sorted(set(design_of.values())):
+        ps = [r[2] for r in rows if design_of[r[0]] == design]
+        print(f"  {design:24s} {len(ps):4d} {np.mean([p.true_level for p in ps]):.2f} "
+              f"{np.mean([p.predicted_level for p in ps]):.2f}")
 
 
 if __name__ == "__main__":
