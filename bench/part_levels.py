@@ -67,15 +67,18 @@ def main() -> None:
                          if len(sel) > 2 else f"{lo}-{hi or 'inf'} voxels: - ({len(sel)})")
         every = [r[2] for r in rows if keep(r)]
         print(f"  {label:6s} {level_rank_correlation(every):+.2f} ({len(every)}); " + "; ".join(cells))
-    print("\nper object: mean true level, mean predicted level over its touched parts")
-    for oid in dict.fromkeys(r[0] for r in rows):
-        ps = [r[2] for r in rows if r[0] == oid]
-        print(f"  {oid:36s} {np.mean([p.true_level for p in ps]):.2f} {np.mean([p.predicted_level for p in ps]):.2f}")
-    print("\nper design: parts, mean true level, mean predicted level (a design read low on training objects is")
-    print("not fitted; read low only on held-out ones, it does not transfer)")
-    for design in sorted(set(design_of.values())):
-        ps = [r[2] for r in rows if design_of[r[0]] == design]
-        print(f"  {design:24s} {len(ps):4d} {np.mean([p.true_level for p in ps]):.2f} "
+    print("\nper object: parts, mean true level, mean predicted level over its touched parts")
+    _print_means(rows, lambda r: r[0], list(dict.fromkeys(r[0] for r in rows)))
+    print("\nper design: the same (a design read low on training objects is not fitted; read low only on")
+    print("held-out ones, it does not transfer)")
+    _print_means(rows, lambda r: design_of[r[0]], sorted(set(design_of.values())))
+
+
+def _print_means(rows: list[tuple[str, str, PartLevel]], group_of, groups: list[str]) -> None:
+    """One line per group: its parts, their mean true and mean predicted level."""
+    for group in groups:
+        ps = [r[2] for r in rows if group_of(r) == group]
+        print(f"  {group:36s} {len(ps):4d} {np.mean([p.true_level for p in ps]):.2f} "
               f"{np.mean([p.predicted_level for p in ps]):.2f}")
 
 

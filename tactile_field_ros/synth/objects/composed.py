@@ -79,6 +79,15 @@ def _textured(rng: np.random.Generator, name: str, cls: str, albedo: tuple[float
                     texture_scale=uniform(rng, 0.003, 0.03), texture_amount=uniform(rng, 0.05, 0.35))
 
 
+def _cylinder_band(r: float, thickness: float, half_height: float, centre: tuple[float, float, float],
+                   core_half_height: float) -> Node:
+    """A ring ``thickness`` thick around an upright cylinder of radius ``r``: a sleeve, a label.
+
+    Its hole is cut by a cylinder of half height ``core_half_height`` > ``half_height``, so it has no floor.
+    """
+    return Subtract(Placed(Cylinder(r + thickness, half_height), centre), Placed(Cylinder(r, core_half_height), centre))
+
+
 def _green(rng: np.random.Generator) -> tuple[float, float, float]:
     return (uniform(rng, 0.1, 0.35), uniform(rng, 0.35, 0.7), uniform(rng, 0.08, 0.3))
 
@@ -384,8 +393,7 @@ def capped_jars(rng: np.random.Generator) -> tuple[list[Part], str]:
         cap = Placed(Cylinder(cap_r, cap_h), (x, 0.0, h + cap_h))
         parts.append(Part(f"cap_{k}", "rim", cap, _light_material(rng, f"cap_{k}", ("hard_plastic", "rigid", "wood"))))
         if not tapered and rng.uniform() < 0.5:
-            label = Subtract(Placed(Cylinder(r + 0.0015, h * uniform(rng, 0.15, 0.3)), (x, 0.0, h * 0.45)),
-                             Placed(Cylinder(r, h * 0.4), (x, 0.0, h * 0.45)))
+            label = _cylinder_band(r, 0.0015, h * uniform(rng, 0.15, 0.3), (x, 0.0, h * 0.45), h * 0.4)
             parts.append(Part(f"label_{k}", "body", label, _light_material(rng, f"label_{k}", ("paper", "tissue"))))
     return parts, "capped jars"
 
@@ -517,8 +525,7 @@ def sleeved_cylinders(rng: np.random.Generator) -> tuple[list[Part], str]:
         r, h = uniform(rng, 0.025, 0.05), uniform(rng, 0.08, 0.2)
         x = (k - (n - 1) / 2) * 0.11
         parts.append(Part(f"core_{k}", "body", Placed(Cylinder(r, h / 2), (x, 0.0, h / 2)), _rigid(rng, f"core_{k}")))
-        outer = Cylinder(r + uniform(rng, 0.003, 0.008), h * uniform(rng, 0.15, 0.3))
-        sleeve = Subtract(Placed(outer, (x, 0.0, h / 2)), Placed(Cylinder(r, h * 0.4), (x, 0.0, h / 2)))
+        sleeve = _cylinder_band(r, uniform(rng, 0.003, 0.008), h * uniform(rng, 0.15, 0.3), (x, 0.0, h / 2), h * 0.4)
         parts.append(Part(f"sleeve_{k}", "foliage", sleeve, _pad(rng, f"sleeve_{k}")))
         if rng.uniform() < 0.5:
             parts.append(Part(f"cap_{k}", "rim", Placed(Cylinder(r * 0.9, 0.004), (x, 0.0, h + 0.004)),
