@@ -49,8 +49,12 @@ CONFIGS = REPO / "tactile_field_ros/model/configs"
 GOAL_TRAIN_IOU, GOAL_TRAIN_SPEARMAN, GOAL_HELD_OUT_SPEARMAN = 0.35, 0.8, 0.7
 
 
-def recipe(dataset: Path, out_dir: Path, steps: int) -> dict[str, Any]:
-    """Ours from scratch with rung 1's best changes, ``steps`` optimizer steps (cosine over them)."""
+def recipe(dataset: Path, out_dir: Path, steps: int, views: list[int] | None = None) -> dict[str, Any]:
+    """Ours from scratch with rung 1's best changes, ``steps`` optimizer steps (cosine over them).
+
+    ``views``: the source views of every training object (None: all of them). Training on one view per object
+    tells whether fitting many objects is hard, or fitting one object from many viewpoints.
+    """
     ours = load_train_config(CONFIGS / "tiny_tactile.yaml")
     scratch = load_train_config(CONFIGS / "tiny_photometric_only.yaml")
     keep = ("mode", "lr", "lr_min", "betas", "loss", "side_views", "patch_size", "render_res_min", "render_res_max",
@@ -63,7 +67,7 @@ def recipe(dataset: Path, out_dir: Path, steps: int) -> dict[str, Any]:
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
-               max_minutes=None, checkpoint_every=1, keep_checkpoints=False, resume=True, device="cpu",
+               views=views, max_minutes=None, checkpoint_every=1, keep_checkpoints=False, resume=True, device="cpu",
                num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=False, log_every=20, name="model")
     return cfg
 
@@ -103,7 +107,7 @@ def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: 
 
 
 def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path, steps: int,
-             score_views: list[int], train_scored: int) -> dict[str, Any]:
+             score_views: list[int], train_scored: int, train_views: list[int] | None) -> dict[str, Any]:
     """Assemble (cached), train (resuming), score each split once; the size's record."""
     dataset = out / f"dataset_{size}"
     if not (dataset / "manifest.json").is_file():
@@ -111,7 +115,10 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
     run = out / f"model_{size}"
     record_path = run / "scores.json"
     record = json.loads(record_path.read_text()) if record_path.is_file() else {}
-    cfg = recipe(dataset, run, steps)
+    if record.get("train_views", train_views) != train_views:
+        raise SystemExit(f"{run}: trained on views {record['train_views']}, not {train_views}: use another --out")
+    record["train_views"] = train_views
+    cfg = recipe(dataset, run, steps, train_views)
     last = run / "checkpoints" / "last.json"
     done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
     if done < steps:
@@ -163,22 +170,27 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=3000, help="optimizer steps per model (same for every size)")
     ap.add_argument("--score-views", type=int, nargs="+", default=[0, 7], help="source views scored per object")
     ap.add_argument("--train-objects-scored", type=int, default=30, help="training objects scored (rung 2)")
+    ap.add_argument("--train-views", type=int, nargs="+", default=None,
+                    help="source views trained on per object (default: all); use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
     ap.add_argument("--reference", nargs="*", default=[], metavar="CHECKPOINT",
                     help="also score these checkpoints (e.g. the shipped ones) on validation and test, once each")
     args = ap.parse_args()
     if args.steps < 1 or min(args.sizes) < 1:
         raise SystemExit("--steps and --sizes must be positive")
+    if args.train_views is not None and min(args.train_views) < 0:
+        raise SystemExit("--train-views must be view indices >= 0")
     build = json.loads((args.samples / "build_params.json").read_text())
     params = SyntheticDatasetParams(**{**build, "calibration": build.get("calibration", "")})
     args.out.mkdir(parents=True, exist_ok=True)
-    print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, "
+    views = "all views" if args.train_views is None else f"views {args.train_views}"
+    print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, {views}, "
           f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
     records = []
     for size in sorted(args.sizes):
         try:
             records.append(run_size(size, args.samples, params, args.out, args.steps, args.score_views,
-                                    args.train_objects_scored))
+                                    args.train_objects_scored, args.train_views))
         except ValueError as exc:  # fewer training objects built so far than this size asks
             print(f"size {size}: not run ({exc})")
             continue

@@ -1,6 +1,6 @@
 # Copyright 2026 The tactile_field_ros Authors
 # SPDX-License-Identifier: Apache-2.0
-"""bench/learnability.py's recipe stays a valid training config, and its regions partition the grid."""
+"""The learnability benches' recipes stay valid training configs, and rung 1's regions partition the grid."""
 
 from __future__ import annotations
 
@@ -15,15 +15,24 @@ from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.losses import DEFAULT_TAUS
 from tactile_field_ros.model.training import load_train_config
 
-BENCH = Path(__file__).resolve().parents[1] / "bench" / "learnability.py"
+BENCHES = Path(__file__).resolve().parents[1] / "bench"
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(f"{name}_bench", BENCHES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("learnability_bench", BENCH)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return _load("learnability")
+
+
+@pytest.fixture(scope="module")
+def scale_bench():
+    return _load("learnability_scale")
 
 
 def test_every_variant_is_a_valid_config_with_its_one_change(bench, tmp_path):
@@ -61,3 +70,15 @@ def test_regions_partition_the_grid(bench):
     assert masks["touched"].sum() == 2 * 4 * 4 and masks["outside"].sum() == 20 ** 3 - 12 ** 3
     assert masks["inside"].sum() == 8 ** 3  # two voxels in from every face
     assert not (masks["surface"] & (gt > 0.02)).any()
+
+
+def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, bench, tmp_path):
+    every = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", steps=500))
+    one = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", steps=500, views=[0, 3]))
+    assert every.views is None and one.views == [0, 3]
+    assert [k for k in vars(every) if vars(every)[k] != vars(one)[k]] == ["views"]
+    combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
+    rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
+                               **combined})
+    assert get_config(every.model).triplane_high_res == 64 and every.loss_weights().taus == EVAL_TAUS
+    assert every.voxel_samples == rung1.voxel_samples and every.max_steps == 500 and every.batch_size == 1
