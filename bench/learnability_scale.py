@@ -38,6 +38,7 @@ from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.part_levels import PartLevel, level_rank_correlation, touched_part_levels
 from tactile_field_ros.evaluation.report import EVAL_TAUS
 from tactile_field_ros.model.checkpoint import load_checkpoint
+from tactile_field_ros.model.config import NETWORK_FRAMES
 from tactile_field_ros.model.dataset import load_object, read_manifest
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.predict import SourceCamera, predict_field
@@ -49,11 +50,13 @@ CONFIGS = REPO / "tactile_field_ros/model/configs"
 GOAL_TRAIN_IOU, GOAL_TRAIN_SPEARMAN, GOAL_HELD_OUT_SPEARMAN = 0.35, 0.8, 0.7
 
 
-def recipe(dataset: Path, out_dir: Path, steps: int, views: list[int] | None = None) -> dict[str, Any]:
+def recipe(dataset: Path, out_dir: Path, steps: int, views: list[int] | None = None,
+           network_frame: str = "source") -> dict[str, Any]:
     """Ours from scratch with rung 1's best changes, ``steps`` optimizer steps (cosine over them).
 
     ``views``: the source views of every training object (None: all of them). Training on one view per object
     tells whether fitting many objects is hard, or fitting one object from many viewpoints.
+    ``network_frame``: the model's triplane frame (``config.NETWORK_FRAMES``).
     """
     ours = load_train_config(CONFIGS / "tiny_tactile.yaml")
     scratch = load_train_config(CONFIGS / "tiny_photometric_only.yaml")
@@ -61,7 +64,7 @@ def recipe(dataset: Path, out_dir: Path, steps: int, views: list[int] | None = N
             "bg_color", "voxel_samples", "object_fraction", "contact_fraction", "amp", "seed", "batch_size")
     cfg = {k: getattr(ours, k) for k in keep}
     cfg.update(model={**(scratch.model if isinstance(scratch.model, dict) else {"preset": scratch.model}),
-                      "triplane_upsample": 4},
+                      "triplane_upsample": 4, "network_frame": network_frame},
                lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[], init=None)
     cfg["loss"] = {**cfg["loss"], "taus": list(EVAL_TAUS)}
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
@@ -107,7 +110,8 @@ def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: 
 
 
 def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path, steps: int,
-             score_views: list[int], train_scored: int, train_views: list[int] | None) -> dict[str, Any]:
+             score_views: list[int], train_scored: int, train_views: list[int] | None,
+             network_frame: str) -> dict[str, Any]:
     """Assemble (cached), train (resuming), score each split once; the size's record."""
     dataset = out / f"dataset_{size}"
     if not (dataset / "manifest.json").is_file():
@@ -115,10 +119,11 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
     run = out / f"model_{size}"
     record_path = run / "scores.json"
     record = json.loads(record_path.read_text()) if record_path.is_file() else {}
-    if record.get("train_views", train_views) != train_views:
-        raise SystemExit(f"{run}: trained on views {record['train_views']}, not {train_views}: use another --out")
-    record["train_views"] = train_views
-    cfg = recipe(dataset, run, steps, train_views)
+    for key, asked in (("train_views", train_views), ("network_frame", network_frame)):
+        if record.get(key, asked) != asked:
+            raise SystemExit(f"{run}: trained with {key} {record[key]!r}, not {asked!r}: use another --out")
+        record[key] = asked
+    cfg = recipe(dataset, run, steps, train_views, network_frame)
     last = run / "checkpoints" / "last.json"
     done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
     if done < steps:
@@ -172,6 +177,8 @@ def main() -> None:
     ap.add_argument("--train-objects-scored", type=int, default=30, help="training objects scored (rung 2)")
     ap.add_argument("--train-views", type=int, nargs="+", default=None,
                     help="source views trained on per object (default: all); use a fresh --out per choice")
+    ap.add_argument("--network-frame", choices=NETWORK_FRAMES, default="source",
+                    help="the triplanes' frame (default: OpenLRM's source frame); use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
     ap.add_argument("--reference", nargs="*", default=[], metavar="CHECKPOINT",
                     help="also score these checkpoints (e.g. the shipped ones) on validation and test, once each")
@@ -185,12 +192,13 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     views = "all views" if args.train_views is None else f"views {args.train_views}"
     print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, {views}, "
+          f"{args.network_frame} frame, "
           f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
     records = []
     for size in sorted(args.sizes):
         try:
             records.append(run_size(size, args.samples, params, args.out, args.steps, args.score_views,
-                                    args.train_objects_scored, args.train_views))
+                                    args.train_objects_scored, args.train_views, args.network_frame))
         except ValueError as exc:  # fewer training objects built so far than this size asks
             print(f"size {size}: not run ({exc})")
             continue

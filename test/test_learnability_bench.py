@@ -77,6 +77,10 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     one = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", steps=500, views=[0, 3]))
     assert every.views is None and one.views == [0, 3]
     assert [k for k in vars(every) if vars(every)[k] != vars(one)[k]] == ["views"]
+    framed = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", steps=500,
+                                                  network_frame="object"))
+    assert get_config(every.model).network_frame == "source" and get_config(framed.model).network_frame == "object"
+    assert [k for k in vars(every) if vars(every)[k] != vars(framed)[k]] == ["model"]
     combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
     rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
                                **combined})

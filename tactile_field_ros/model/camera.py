@@ -15,6 +15,10 @@ Conventions (written once here, used by the dataset, training and prediction):
   (C = canonical c2w) maps object-frame points into this *network frame*; training applies it to the
   side cameras and to the voxel query points, prediction applies it to the output grid. The ground-truth
   field therefore stays in the object frame and is never resampled.
+* Object frame (``network_frame: object``, an option): T is the identity, the triplanes cover the object's
+  [-1, 1]^3 box itself and the camera feature carries the source camera's real pose. Every view of an
+  object then asks for the same field, where the source frame asks for a differently rotated one per view;
+  the pose is known wherever the network runs (the capture's mocap or the robot's calibration).
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from tactile_field_ros.model.config import NETWORK_FRAMES
 from tactile_field_ros.types import ValidationError
 
 OPENCV_TO_OPENGL = np.diag([1.0, -1.0, -1.0, 1.0])
@@ -84,6 +89,16 @@ def source_normalization(c2w_src: np.ndarray) -> np.ndarray:
     if distance < 1e-6:
         raise ValidationError("source c2w: the camera sits at the object origin; cannot normalize")
     return canonical_c2w(distance) @ np.linalg.inv(c2w_src)
+
+
+def object_to_network(c2w_src: np.ndarray, network_frame: str) -> np.ndarray:
+    """The 4x4 transform from the object frame to the network frame ``network_frame`` of this source view."""
+    if network_frame == "object":
+        _check_pose(c2w_src, "source c2w")
+        return np.eye(4)
+    if network_frame == "source":
+        return source_normalization(c2w_src)
+    raise ValidationError(f"network_frame: expected one of {NETWORK_FRAMES}, got {network_frame!r}")
 
 
 def pixel_rays(c2w: torch.Tensor, intrinsics_norm: torch.Tensor, resolution: int, top: int, left: int,

@@ -16,6 +16,10 @@ from typing import Any
 
 from tactile_field_ros.types import ValidationError
 
+# Where the triplanes sit (camera.object_to_network): "source" re-poses every input camera to OpenLRM's
+# canonical one, "object" keeps the object frame and feeds the network the real camera pose.
+NETWORK_FRAMES = ("source", "object")
+
 
 def _is_int(value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
@@ -61,6 +65,8 @@ class ModelConfig:
     triplane_upsample: int = 2
     # camera-projection prior on the cross-attention (projection_bias.py), in patch units; 0 = off (OpenLRM)
     cross_attn_projection_sigma: float = 0.0
+    # the frame of the triplanes (NETWORK_FRAMES); "source" is OpenLRM's and loads its checkpoints
+    network_frame: str = "source"
     # OSG-style triplane decoder: 4 linear layers, output (sigma, rgb)
     decoder_hidden: int = 64
     decoder_layers: int = 4
@@ -108,6 +114,9 @@ class ModelConfig:
         if isinstance(sigma, bool) or not isinstance(sigma, (int, float)) or not sigma >= 0 or sigma == float("inf"):
             raise ValidationError(f"model config cross_attn_projection_sigma: must be a finite number >= 0, got "
                                   f"{sigma!r}")
+        if self.network_frame not in NETWORK_FRAMES:
+            raise ValidationError(f"model config network_frame: expected one of {NETWORK_FRAMES}, got "
+                                  f"{self.network_frame!r}")
         if not self.gamma > 0:
             raise ValidationError(f"model config gamma: must be > 0, got {self.gamma}")
 

@@ -29,7 +29,7 @@ from safetensors.numpy import save_file
 from torch.utils.data import Dataset
 from tqdm import tqdm
 
-from tactile_field_ros.model.camera import camera_feature, normalize_intrinsics, source_normalization
+from tactile_field_ros.model.camera import camera_feature, normalize_intrinsics, object_to_network
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.voxel_sampling import index_to_points, sample_voxels
 from tactile_field_ros.types import ValidationError
@@ -238,8 +238,9 @@ class TactileFieldDataset(Dataset):
     def __init__(self, root: str | os.PathLike[str], split: str | None = "train", *, side_views: int = 2,
                  voxel_samples: int | None = 4096, object_fraction: float = 0.5, seed: int = 0,
                  views: list[int] | None = None, contact_fraction: float = 0.0,
-                 contact_eps: float = CONTACT_EPS) -> None:
+                 contact_eps: float = CONTACT_EPS, network_frame: str = "source") -> None:
         self.root = Path(root)
+        self.network_frame = network_frame
         self.manifest = read_manifest(self.root)
         if split is not None and split not in SPLITS:
             raise ValidationError(f"split: must be one of {SPLITS} or None, got {split!r}")
@@ -289,7 +290,7 @@ class TactileFieldDataset(Dataset):
         side = rng.choice(others, size=self.side_views, replace=False) if self.side_views else np.zeros(0, int)
         chosen = np.concatenate([[src], side]).astype(int)
         k_norm = normalize_intrinsics(a["intrinsics"][chosen], self.width, self.height)
-        t = source_normalization(a["c2w"][src].astype(np.float64))
+        t = object_to_network(a["c2w"][src].astype(np.float64), self.network_frame)
         c2w_net = t[None] @ a["c2w"][chosen].astype(np.float64)
         camera = camera_feature(c2w_net[0], k_norm[0])
         field = a["field"].reshape(-1)

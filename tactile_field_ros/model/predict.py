@@ -20,7 +20,7 @@ from tactile_field_ros.model.camera import (
     camera_feature,
     canonical_c2w,
     normalize_intrinsics,
-    source_normalization,
+    object_to_network,
 )
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.voxel_sampling import grid_points
@@ -36,9 +36,9 @@ class SourceCamera:
     width: int
     height: int
 
-    def network_inputs(self) -> tuple[np.ndarray, np.ndarray]:
-        """(normalized 16-d camera feature, object -> network frame transform)."""
-        t = source_normalization(np.asarray(self.c2w, dtype=np.float64))
+    def network_inputs(self, network_frame: str = "source") -> tuple[np.ndarray, np.ndarray]:
+        """(normalized 16-d camera feature, object -> network frame transform) for the model's frame."""
+        t = object_to_network(np.asarray(self.c2w, dtype=np.float64), network_frame)
         k = normalize_intrinsics(self.intrinsics, self.width, self.height)
         return camera_feature(t @ np.asarray(self.c2w, dtype=np.float64), k), t
 
@@ -109,7 +109,9 @@ def predict_field(model: TactileLRM, image: np.ndarray | torch.Tensor,
     device = next(model.parameters()).device
     transform = None
     if isinstance(camera, SourceCamera):
-        feat, transform = camera.network_inputs()
+        feat, transform = camera.network_inputs(model.config.network_frame)
+        if model.config.network_frame == "object":
+            transform = None  # the network grid is the object grid: computed exactly, nothing to resample
     elif camera is None:
         feat = default_camera_feature()
     else:

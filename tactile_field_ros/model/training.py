@@ -347,7 +347,8 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
     data = TactileFieldDataset(cfg.dataset, "train", side_views=cfg.side_views,
                                voxel_samples=cfg.voxel_samples if cfg.mode == "tactile" else 1,
                                object_fraction=cfg.object_fraction, seed=cfg.seed,
-                               contact_fraction=cfg.contact_fraction, contact_eps=weights.eps, views=cfg.views)
+                               contact_fraction=cfg.contact_fraction, contact_eps=weights.eps, views=cfg.views,
+                               network_frame=model.config.network_frame)
     if cfg.views is not None and max(cfg.views) >= data.n_views:
         raise ValidationError(f"train config views: view {max(cfg.views)} is not among the dataset's {data.n_views}")
     sampler = DistributedSampler(data, num_replicas=world, rank=rank, shuffle=True, seed=cfg.seed,
