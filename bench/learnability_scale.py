@@ -93,17 +93,23 @@ def score_object(model: Any, arrays: dict[str, np.ndarray], views: list[int]) ->
 
 
 def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: int | None) -> dict[str, Any]:
-    """Tau-averaged IoU / Chamfer / F1 over (object, view) pairs and the part-level Spearman of a split."""
+    """Tau-averaged IoU / Chamfer / F1 over (object, view) pairs and the part-level Spearman of a split.
+
+    ``by_view`` keeps each scored view's own means: with ``--train-views`` a training object is scored from a
+    view it trained on and from one it did not.
+    """
     model, meta = load_checkpoint(stem)
     entries = [o for o in read_manifest(dataset)["objects"] if o["split"] == split][:limit]
     rows, levels, by_kind = [], [], {}
     for entry in entries:
         per_view, parts = score_object(model, load_object(dataset, entry), views)
-        rows += per_view
+        rows += list(zip(views, per_view))
         levels += parts
         by_kind.setdefault(entry["kind"], []).extend(parts)
-    mean = {k: float(np.mean([r[k] for r in rows])) for k in ("iou", "chamfer", "f1")}
-    return {"objects": len(entries), "views": views, **mean, "parts": len(levels),
+    metrics = ("iou", "chamfer", "f1")
+    mean = {k: float(np.mean([r[k] for _, r in rows])) for k in metrics}
+    by_view = {str(v): {k: float(np.mean([r[k] for w, r in rows if w == v])) for k in metrics} for v in views}
+    return {"objects": len(entries), "views": views, **mean, "by_view": by_view, "parts": len(levels),
             "spearman": level_rank_correlation(levels),
             "spearman_by_kind": {k: level_rank_correlation(v) for k, v in sorted(by_kind.items())},
             "step": int(meta["train_state"]["step"])}
@@ -119,11 +125,15 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
     run = out / f"model_{size}"
     record_path = run / "scores.json"
     record = json.loads(record_path.read_text()) if record_path.is_file() else {}
-    for key, asked in (("train_views", train_views), ("network_frame", network_frame)):
-        if record.get(key, asked) != asked:
-            raise SystemExit(f"{run}: trained with {key} {record[key]!r}, not {asked!r}: use another --out")
-        record[key] = asked
     cfg = recipe(dataset, run, steps, train_views, network_frame)
+    trained = run / "train_config.json"  # what train() ran with: a resumed or cached run must be the one asked
+    if trained.is_file():
+        before = json.loads(trained.read_text())
+        for key, was, asked in (("views", before.get("views"), train_views),
+                                ("network_frame", before["model"].get("network_frame", "source"), network_frame)):
+            if was != asked:
+                raise SystemExit(f"{run}: trained with {key} {was!r}, not {asked!r}: use another --out")
+    record.update(train_views=train_views, network_frame=network_frame)
     last = run / "checkpoints" / "last.json"
     done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
     if done < steps:
@@ -133,7 +143,8 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
         record["load_avg_1min"] = os.getloadavg()[0]
     stem = run / "model"
     for split, limit in (("train", train_scored), ("validation", None), ("test", None)):
-        if split not in record.get("scores", {}):
+        scored = record.get("scores", {}).get(split)
+        if scored is None or (split == "train" and "by_view" not in scored):  # records from before by_view
             record.setdefault("scores", {})[split] = score_split(stem, dataset, split, score_views, limit)
             run.mkdir(parents=True, exist_ok=True)
             record_path.write_text(json.dumps(record, indent=2))
@@ -222,6 +233,9 @@ def main() -> None:
             kinds = " ".join(f"{k} {v:.2f}" for k, v in s["spearman_by_kind"].items())
             print(f"{r['size']:8d} {split:10s} {s['objects']:4d} {s['iou']:6.3f} {s['chamfer']:8.3f} {s['f1']:6.3f} "
                   f"{s['spearman']:9.3f} {s['parts']:6d}  {kinds}")
+            if split == "train":
+                for v, m in s["by_view"].items():
+                    print(f"{'':8s} {'  view ' + v:10s} {'':4s} {m['iou']:6.3f} {m['chamfer']:8.3f} {m['f1']:6.3f}")
     for stem, scores in references.items():
         for split, sc in scores.items():
             kinds = " ".join(f"{k} {v:.2f}" for k, v in sc["spearman_by_kind"].items())
