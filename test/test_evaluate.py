@@ -31,14 +31,12 @@ from tactile_field_ros.model.checkpoint import save_checkpoint
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import write_dataset
 from tactile_field_ros.model.network import TactileLRM
-from tactile_field_ros.model.toy_data import look_at_c2w, toy_object_samples
+from tactile_field_ros.model.toy_data import MICRO_MODEL, look_at_c2w, toy_object_samples
 from tactile_field_ros.types import ValidationError
 from tactile_field_ros_nodes.cli import main as cli
 from tactile_field_ros_nodes.jobs.evaluate import EvalParams, evaluate
 
-MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
-         "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
-         "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
+MICRO = MICRO_MODEL
 TAUS = (0.005, 0.3, 0.9)
 
 

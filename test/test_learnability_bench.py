@@ -94,19 +94,17 @@ def test_scale_scores_keep_each_views_own_means(scale_bench, tmp_path):
     from tactile_field_ros.model.checkpoint import save_checkpoint
     from tactile_field_ros.model.dataset import write_dataset
     from tactile_field_ros.model.network import TactileLRM
-    from tactile_field_ros.model.toy_data import toy_object_samples
+    from tactile_field_ros.model.toy_data import MICRO_MODEL, toy_object_samples
 
     write_dataset(tmp_path / "ds", toy_object_samples(3, views=3, image_size=16, grid=(10, 10, 10)), progress=False)
     torch.manual_seed(0)
-    micro = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
-             "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
-             "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
-    model = TactileLRM(micro)
+    model = TactileLRM(MICRO_MODEL)
     for p in model.synthesizer.parameters():  # a field that differs from view to view
         torch.nn.init.normal_(p, std=0.5)
     stem = save_checkpoint(tmp_path / "m", model, train_state={"step": 7}).with_suffix("")
     both = scale_bench.score_split(stem, tmp_path / "ds", "train", [0, 2], None)
     assert set(both["by_view"]) == {"0", "2"} and both["step"] == 7
+    assert both["by_view"]["0"] != both["by_view"]["2"]  # two views, two readings: the means are per view
     for v in (0, 2):
         alone = scale_bench.score_split(stem, tmp_path / "ds", "train", [v], None)
         assert alone["by_view"][str(v)] == pytest.approx({k: alone[k] for k in ("iou", "chamfer", "f1")})

@@ -16,14 +16,13 @@ from tactile_field_ros.model.checkpoint import load_checkpoint, load_optimizer_s
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.device import available_devices, resolve_device
 from tactile_field_ros.model.network import TactileLRM
+from tactile_field_ros.model.toy_data import MICRO_MODEL
 from tactile_field_ros.model.training import train
 from tactile_field_ros.types import ValidationError
 from tactile_field_ros_nodes.cli import main as cli_main
 from tactile_field_ros_nodes.field_predictor import FieldPredictorNode, PredictorParams
 
-MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
-         "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
-         "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
+MICRO = MICRO_MODEL
 UNAVAILABLE_GPU = f"cuda:{torch.cuda.device_count() + 7}"
 
 

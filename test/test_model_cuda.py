@@ -11,13 +11,11 @@ import torch
 from tactile_field_ros.model.checkpoint import load_checkpoint
 from tactile_field_ros.model.dataset import write_dataset
 from tactile_field_ros.model.predict import SourceCamera, predict_field
-from tactile_field_ros.model.toy_data import look_at_c2w, toy_object_samples
+from tactile_field_ros.model.toy_data import MICRO_MODEL, look_at_c2w, toy_object_samples
 from tactile_field_ros.model.training import train
 
 pytestmark = pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA GPU")
-MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
-         "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
-         "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
+MICRO = MICRO_MODEL
 
 
 @pytest.mark.parametrize("amp", [False, True])

@@ -13,14 +13,12 @@ from tactile_field_ros.model.checkpoint import load_checkpoint, save_checkpoint
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import write_dataset
 from tactile_field_ros.model.network import TactileLRM
-from tactile_field_ros.model.toy_data import toy_object_samples
+from tactile_field_ros.model.toy_data import MICRO_MODEL, toy_object_samples
 from tactile_field_ros.model.training import load_train_config, train
 from tactile_field_ros.types import ValidationError
 from tactile_field_ros_nodes.share import model_weights_dir
 
-MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
-         "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
-         "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
+MICRO = MICRO_MODEL
 
 
 @pytest.fixture(scope="module")

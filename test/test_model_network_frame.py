@@ -20,16 +20,13 @@ from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import TactileFieldDataset, load_object, read_manifest, write_dataset
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.predict import SourceCamera, predict_field
-from tactile_field_ros.model.toy_data import look_at_c2w, toy_object_samples
+from tactile_field_ros.model.toy_data import MICRO_MODEL, look_at_c2w, toy_object_samples
 from tactile_field_ros.model.training import train
 from tactile_field_ros.model.voxel_sampling import grid_points
 from tactile_field_ros.types import ValidationError
 from tactile_field_ros_nodes.share import model_weights_dir
 
-MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
-         "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
-         "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8,
-         "network_frame": "object"}
+MICRO = {**MICRO_MODEL, "network_frame": "object"}
 
 
 @pytest.fixture(scope="module")

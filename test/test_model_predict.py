@@ -12,13 +12,11 @@ from tactile_field_ros.model.camera import source_normalization
 from tactile_field_ros.model.checkpoint import load_checkpoint, save_checkpoint
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.predict import PredictTimings, SourceCamera, default_camera_feature, predict_field
-from tactile_field_ros.model.toy_data import look_at_c2w
+from tactile_field_ros.model.toy_data import MICRO_MODEL, look_at_c2w
 from tactile_field_ros.model.voxel_sampling import grid_points
 from tactile_field_ros.types import ValidationError
 
-MICRO = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
-         "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
-         "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
+MICRO = MICRO_MODEL
 
 
 @pytest.fixture(scope="module")

@@ -15,6 +15,12 @@ import numpy as np
 from tactile_field_ros.model.dataset import ObjectSample
 from tactile_field_ros.model.voxel_sampling import grid_points
 
+# The smallest network of tiny's layer types (16x16 input, 4^2 tokens, 8^2 planes): what tests and smoke runs
+# on this toy scene build, fast enough to train a few steps in a unit test.
+MICRO_MODEL = {"preset": "tiny", "image_size": 16, "encoder_dim": 32, "encoder_layers": 1, "encoder_heads": 2,
+               "camera_dim": 32, "transformer_dim": 32, "transformer_layers": 1, "transformer_heads": 2,
+               "triplane_low_res": 4, "triplane_dim": 8, "decoder_hidden": 16, "samples_per_ray": 8}
+
 
 def look_at_c2w(eye: np.ndarray, target: np.ndarray | None = None, up: np.ndarray | None = None) -> np.ndarray:
     """OpenCV camera-to-world pose (x right, y down, z forward) at ``eye`` looking at ``target`` (origin), z up."""
