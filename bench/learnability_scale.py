@@ -28,11 +28,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import time
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tqdm import tqdm
 
 from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.part_levels import PartLevel, level_rank_correlation, touched_part_levels
@@ -48,6 +49,8 @@ from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParam
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "tactile_field_ros/model/configs"
 GOAL_TRAIN_IOU, GOAL_TRAIN_SPEARMAN, GOAL_HELD_OUT_SPEARMAN = 0.35, 0.8, 0.7
+
+ON_TERMINAL = sys.stderr.isatty()  # bars for a person watching; a log file keeps the one-line records
 
 
 def recipe(dataset: Path, out_dir: Path, steps: int, views: list[int] | None = None,
@@ -71,7 +74,7 @@ def recipe(dataset: Path, out_dir: Path, steps: int, views: list[int] | None = N
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
                views=views, max_minutes=None, checkpoint_every=1, keep_checkpoints=False, resume=True, device="cpu",
-               num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=False, log_every=20, name="model")
+               num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=ON_TERMINAL, log_every=20, name="model")
     return cfg
 
 
@@ -101,7 +104,7 @@ def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: 
     model, meta = load_checkpoint(stem)
     entries = [o for o in read_manifest(dataset)["objects"] if o["split"] == split][:limit]
     rows, levels, by_kind = [], [], {}
-    for entry in entries:
+    for entry in tqdm(entries, desc=f"score {split}", unit="object", disable=not ON_TERMINAL):
         per_view, parts = score_object(model, load_object(dataset, entry), views)
         rows += list(zip(views, per_view))
         levels += parts
@@ -137,9 +140,9 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
     last = run / "checkpoints" / "last.json"
     done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
     if done < steps:
-        t0 = time.monotonic()
         train(cfg)
-        record["train_seconds"] = record.get("train_seconds", 0.0) + time.monotonic() - t0
+        # the checkpoint's clock spans every resume; timing only this call would drop an interrupted run's part
+        record["train_seconds"] = json.loads(last.read_text())["train_state"]["elapsed_s"]
         record["load_avg_1min"] = os.getloadavg()[0]
     stem = run / "model"
     for split, limit in (("train", train_scored), ("validation", None), ("test", None)):
