@@ -19,8 +19,11 @@ Each model is scored once on each split; recipes are chosen on validation, never
 Scoring views: the source views ``--score-views`` of each object (train: the first ``--train-objects-scored``
 objects), predicted as ``tactile-field evaluate`` does (object-frame grid resampled, ``exact=False``).
 
+Variants of the recipe (``Variant``; each needs its own ``--out``, and a run on disk trained otherwise is refused):
+``--train-views``, ``--network-frame``, ``--pixel-features``, ``--seed`` (a second seed tells a change from noise).
+
 Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
-       [--steps 3000] [--out runs/learnability_scale]
+       [--steps 3000] [--network-frame object] [--pixel-features] [--seed 0] [--out runs/learnability_scale]
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ import argparse
 import json
 import os
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -53,27 +57,53 @@ GOAL_TRAIN_IOU, GOAL_TRAIN_SPEARMAN, GOAL_HELD_OUT_SPEARMAN = 0.35, 0.8, 0.7
 ON_TERMINAL = sys.stderr.isatty()  # bars for a person watching; a log file keeps the one-line records
 
 
-def recipe(dataset: Path, out_dir: Path, steps: int, views: list[int] | None = None,
-           network_frame: str = "source") -> dict[str, Any]:
-    """Ours from scratch with rung 1's best changes, ``steps`` optimizer steps (cosine over them).
+@dataclass(frozen=True)
+class Variant:
+    """What a run changes on the shared recipe. A resumed or cached run must have been trained with the same.
 
-    ``views``: the source views of every training object (None: all of them). Training on one view per object
-    tells whether fitting many objects is hard, or fitting one object from many viewpoints.
-    ``network_frame``: the model's triplane frame (``config.NETWORK_FRAMES``).
+    ``views``: the source views of every training object (None: all of them); training on one view per object
+    tells whether fitting many objects is hard, or fitting one object from many viewpoints. ``network_frame``:
+    the triplanes' frame (``config.NETWORK_FRAMES``). ``pixel_features``: the decoder also reads the source
+    image per point (``model/pixel_features.py``). ``seed``: training's seed (init, order, samples).
     """
+
+    views: list[int] | None = None
+    network_frame: str = "source"
+    pixel_features: bool = False
+    seed: int = 0
+
+    def describe(self) -> str:
+        """One phrase for the bench's header line."""
+        views = "all views" if self.views is None else f"views {self.views}"
+        pixels = ", pixel features" if self.pixel_features else ""
+        return f"{views}, {self.network_frame} frame{pixels}, seed {self.seed}"
+
+    def trained_with(self, train_config: dict[str, Any]) -> dict[str, tuple[Any, Any]]:
+        """Where a run's ``train_config.json`` differs from this variant: {key: (trained, asked)}."""
+        model = train_config.get("model") or {}
+        trained = {"views": train_config.get("views"), "network_frame": model.get("network_frame", "source"),
+                   "pixel_features": bool(model.get("pixel_features", False)), "seed": train_config.get("seed", 0)}
+        return {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
+
+
+def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = None) -> dict[str, Any]:
+    """Ours from scratch with rung 1's best changes, ``steps`` optimizer steps (cosine over them)."""
+    variant = variant or Variant()
     ours = load_train_config(CONFIGS / "tiny_tactile.yaml")
     scratch = load_train_config(CONFIGS / "tiny_photometric_only.yaml")
     keep = ("mode", "lr", "lr_min", "betas", "loss", "side_views", "patch_size", "render_res_min", "render_res_max",
-            "bg_color", "voxel_samples", "object_fraction", "contact_fraction", "amp", "seed", "batch_size")
+            "bg_color", "voxel_samples", "object_fraction", "contact_fraction", "amp", "batch_size")
     cfg = {k: getattr(ours, k) for k in keep}
     cfg.update(model={**(scratch.model if isinstance(scratch.model, dict) else {"preset": scratch.model}),
-                      "triplane_upsample": 4, "network_frame": network_frame},
+                      "triplane_upsample": 4, "network_frame": variant.network_frame,
+                      "pixel_features": variant.pixel_features},
                lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[], init=None)
     cfg["loss"] = {**cfg["loss"], "taus": list(EVAL_TAUS)}
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
-               views=views, max_minutes=None, checkpoint_every=1, keep_checkpoints=False, resume=True, device="cpu",
+               views=variant.views, seed=variant.seed, max_minutes=None, checkpoint_every=1, keep_checkpoints=False,
+               resume=True, device="cpu",
                num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=ON_TERMINAL, log_every=20, name="model")
     return cfg
 
@@ -119,8 +149,7 @@ def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: 
 
 
 def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path, steps: int,
-             score_views: list[int], train_scored: int, train_views: list[int] | None,
-             network_frame: str) -> dict[str, Any]:
+             score_views: list[int], train_scored: int, variant: Variant) -> dict[str, Any]:
     """Assemble (cached), train (resuming), score each split once; the size's record."""
     dataset = out / f"dataset_{size}"
     if not (dataset / "manifest.json").is_file():
@@ -128,15 +157,13 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
     run = out / f"model_{size}"
     record_path = run / "scores.json"
     record = json.loads(record_path.read_text()) if record_path.is_file() else {}
-    cfg = recipe(dataset, run, steps, train_views, network_frame)
+    cfg = recipe(dataset, run, steps, variant)
     trained = run / "train_config.json"  # what train() ran with: a resumed or cached run must be the one asked
     if trained.is_file():
-        before = json.loads(trained.read_text())
-        for key, was, asked in (("views", before.get("views"), train_views),
-                                ("network_frame", before["model"].get("network_frame", "source"), network_frame)):
-            if was != asked:
-                raise SystemExit(f"{run}: trained with {key} {was!r}, not {asked!r}: use another --out")
-    record.update(train_views=train_views, network_frame=network_frame)
+        for key, (was, asked) in variant.trained_with(json.loads(trained.read_text())).items():
+            raise SystemExit(f"{run}: trained with {key} {was!r}, not {asked!r}: use another --out")
+    record.update(train_views=variant.views, network_frame=variant.network_frame,
+                  pixel_features=variant.pixel_features, seed=variant.seed)
     last = run / "checkpoints" / "last.json"
     done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
     if done < steps:
@@ -193,6 +220,9 @@ def main() -> None:
                     help="source views trained on per object (default: all); use a fresh --out per choice")
     ap.add_argument("--network-frame", choices=NETWORK_FRAMES, default="source",
                     help="the triplanes' frame (default: OpenLRM's source frame); use a fresh --out per choice")
+    ap.add_argument("--pixel-features", action="store_true",
+                    help="the decoder also reads the source image per point; use a fresh --out per choice")
+    ap.add_argument("--seed", type=int, default=0, help="training seed; use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
     ap.add_argument("--reference", nargs="*", default=[], metavar="CHECKPOINT",
                     help="also score these checkpoints (e.g. the shipped ones) on validation and test, once each")
@@ -204,15 +234,14 @@ def main() -> None:
     build = json.loads((args.samples / "build_params.json").read_text())
     params = SyntheticDatasetParams(**{**build, "calibration": build.get("calibration", "")})
     args.out.mkdir(parents=True, exist_ok=True)
-    views = "all views" if args.train_views is None else f"views {args.train_views}"
-    print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, {views}, "
-          f"{args.network_frame} frame, "
-          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
+    variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed)
+    print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, "
+          f"{variant.describe()}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
     records = []
     for size in sorted(args.sizes):
         try:
             records.append(run_size(size, args.samples, params, args.out, args.steps, args.score_views,
-                                    args.train_objects_scored, args.train_views, args.network_frame))
+                                    args.train_objects_scored, variant))
         except ValueError as exc:  # fewer training objects built so far than this size asks
             print(f"size {size}: not run ({exc})")
             continue

@@ -5,6 +5,8 @@
 from __future__ import annotations
 
 import importlib.util
+import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +23,7 @@ BENCHES = Path(__file__).resolve().parents[1] / "bench"
 def _load(name: str):
     spec = importlib.util.spec_from_file_location(f"{name}_bench", BENCHES / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
 
@@ -73,14 +76,26 @@ def test_regions_partition_the_grid(bench):
 
 
 def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, bench, tmp_path):
+    variant = scale_bench.Variant
     every = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", steps=500))
-    one = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", steps=500, views=[0, 3]))
+    one = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(views=[0, 3])))
     assert every.views is None and one.views == [0, 3]
     assert [k for k in vars(every) if vars(every)[k] != vars(one)[k]] == ["views"]
-    framed = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", steps=500,
-                                                  network_frame="object"))
+    framed = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500,
+                                                  variant(network_frame="object", pixel_features=True)))
     assert get_config(every.model).network_frame == "source" and get_config(framed.model).network_frame == "object"
+    assert not get_config(every.model).pixel_features and get_config(framed.model).pixel_features
     assert [k for k in vars(every) if vars(every)[k] != vars(framed)[k]] == ["model"]
+    seeded = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(seed=3)))
+    assert [k for k in vars(every) if vars(every)[k] != vars(seeded)[k]] == ["seed"] and seeded.seed == 3
+    # a run on disk is refused for what it was trained with; a run from before the options reads as their defaults
+    trained = json.loads(json.dumps(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(seed=3))))
+    assert variant(seed=3).trained_with(trained) == {}
+    assert variant(network_frame="object").trained_with(trained) == {"network_frame": ("source", "object"),
+                                                                     "seed": (3, 0)}
+    del trained["model"]["pixel_features"], trained["model"]["network_frame"]
+    assert variant(seed=3).trained_with(trained) == {}
+    assert variant(seed=3, pixel_features=True).trained_with(trained) == {"pixel_features": (False, True)}
     combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
     rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
                                **combined})

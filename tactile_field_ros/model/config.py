@@ -34,6 +34,7 @@ _FIELD_KINDS = {
     "int": (_is_int, "an integer"),
     "float": (_is_finite_number, "a finite number"),
     "str": (lambda value: isinstance(value, str), "a string"),
+    "bool": (lambda value: isinstance(value, bool), "true or false"),
     "dict[str, Any]": (lambda value: isinstance(value, dict), "a mapping"),
 }
 
@@ -67,6 +68,8 @@ class ModelConfig:
     cross_attn_projection_sigma: float = 0.0
     # the frame of the triplanes (NETWORK_FRAMES); "source" is OpenLRM's and loads its checkpoints
     network_frame: str = "source"
+    # pixel-aligned image features added to the decoder (pixel_features.py); False = OpenLRM's triplane decoder
+    pixel_features: bool = False
     # OSG-style triplane decoder: 4 linear layers, output (sigma, rgb)
     decoder_hidden: int = 64
     decoder_layers: int = 4

@@ -11,12 +11,15 @@ the same quantity. Module names equal OpenLRM v1.1's, so its ``model.safetensors
 
 from __future__ import annotations
 
+from functools import partial
+
 import torch
 import torch.nn.functional as F
 from torch import nn
 
 from tactile_field_ros.model.camera import CameraEmbedder, pixel_rays
 from tactile_field_ros.model.config import ModelConfig, get_config
+from tactile_field_ros.model.pixel_features import PixelAlignedFeatures, PixelContext
 from tactile_field_ros.model.projection_bias import cross_attention_bias
 from tactile_field_ros.model.renderer import render_rays
 from tactile_field_ros.model.transformer import TriplaneTransformer
@@ -43,6 +46,8 @@ class TactileLRM(nn.Module):
         self.upsampler = nn.ConvTranspose2d(cfg.transformer_dim, cfg.triplane_dim, kernel_size=cfg.triplane_upsample,
                                             stride=cfg.triplane_upsample)
         self.synthesizer = Synthesizer(cfg.triplane_dim, cfg.decoder_hidden, cfg.decoder_layers)
+        # pixel-aligned image features for the decoder (pixel_features.py); absent in OpenLRM presets
+        self.pixel_features = PixelAlignedFeatures(cfg.encoder_dim, cfg.decoder_hidden) if cfg.pixel_features else None
 
     # --- image -> triplanes -------------------------------------------------------------------------------
     def encode_image(self, image: torch.Tensor) -> torch.Tensor:
@@ -75,29 +80,64 @@ class TactileLRM(nn.Module):
         """Image (N, 3, H, W) and normalized 16-d camera (N, 16) -> triplanes (N, 3, C, u*r, u*r)."""
         return self.upsample(self.triplane_tokens(self.encode_image(image), camera))
 
+    def pixel_context(self, image: torch.Tensor, image_tokens: torch.Tensor, camera: torch.Tensor
+                      ) -> PixelContext | None:
+        """What the decoder reads from the source image per point (None for a model without pixel features)."""
+        if self.pixel_features is None:
+            return None
+        return self.pixel_features.context(image, image_tokens, camera)
+
+    def _reads_pixels(self, pixels: PixelContext | None) -> bool:
+        """Whether this query adds pixel features; a mismatch is a caller's bug, raised rather than ignored.
+
+        A model with pixel features queried without them would silently decode another field.
+        """
+        if self.pixel_features is None:
+            if pixels is not None:
+                raise ValueError("pixels given to a model without pixel_features")
+            return False
+        if pixels is None:
+            raise ValueError("this model reads pixel-aligned features: pass pixels=model.pixel_context(...)")
+        return True
+
+    def _pixel_hidden(self, pixels: PixelContext | None, points: torch.Tensor) -> torch.Tensor | None:
+        return self.pixel_features(pixels, points) if self._reads_pixels(pixels) else None
+
     # --- triplanes -> field / colour ----------------------------------------------------------------------
     def _activate(self, raw: torch.Tensor) -> torch.Tensor:
         return F.softplus(raw * self.config.raw_sigma_scale + self.config.density_bias)
 
-    def density_and_color(self, planes: torch.Tensor, points: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def density_and_color(self, planes: torch.Tensor, points: torch.Tensor, pixels: PixelContext | None = None
+                          ) -> tuple[torch.Tensor, torch.Tensor]:
         """Density sigma (N, M) = gamma * S and rgb (N, M, 3) at points (N, M, 3) of the network frame."""
-        raw, rgb = decode_points(self.synthesizer.decoder, planes, points)
+        raw, rgb = decode_points(self.synthesizer.decoder, planes, points,
+                                 extra_hidden=self._pixel_hidden(pixels, points))
         return self._activate(raw), rgb
 
-    def tactile_field(self, planes: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
+    def tactile_field(self, planes: torch.Tensor, points: torch.Tensor, pixels: PixelContext | None = None
+                      ) -> torch.Tensor:
         """Predicted tactile field S(x) = sigma(x) / gamma (paper eq. 7) at points (N, M, 3); 0 outside the box."""
-        raw, _ = decode_points(self.synthesizer.decoder, planes, points, sigma_only=True)
+        raw, _ = decode_points(self.synthesizer.decoder, planes, points, sigma_only=True,
+                               extra_hidden=self._pixel_hidden(pixels, points))
         field = self._activate(raw) / self.config.gamma
         inside = (points.abs() <= 1.0).all(-1)
         return torch.where(inside, field, torch.zeros_like(field))
 
-    def tactile_field_grid(self, planes: torch.Tensor, shape: tuple[int, int, int]) -> torch.Tensor:
-        """S on the (D, H, W) voxel-centre grid of the network frame, for planes[0] (exact, separable)."""
-        return self._activate(raw_sigma_on_grid(self.synthesizer.decoder, planes[:1], shape)) / self.config.gamma
+    def tactile_field_grid(self, planes: torch.Tensor, shape: tuple[int, int, int],
+                           pixels: PixelContext | None = None) -> torch.Tensor:
+        """S on the (D, H, W) voxel-centre grid of the network frame, for planes[0], exactly.
+
+        The triplane part is evaluated separably; a model's pixel part is read per voxel.
+        """
+        extra = None
+        if self._reads_pixels(pixels):
+            extra = partial(self.pixel_features, PixelContext(pixels.maps[:1], pixels.camera[:1]))
+        raw = raw_sigma_on_grid(self.synthesizer.decoder, planes[:1], shape, extra_hidden=extra)
+        return self._activate(raw) / self.config.gamma
 
     def render(self, planes: torch.Tensor, c2w: torch.Tensor, intrinsics: torch.Tensor, resolution: int,
                top: int = 0, left: int = 0, size: int | None = None, bg_color: torch.Tensor | None = None,
-               deterministic: bool = False) -> dict[str, torch.Tensor]:
+               deterministic: bool = False, pixels: PixelContext | None = None) -> dict[str, torch.Tensor]:
         """Render a size x size crop of a view imagined at ``resolution`` px: rgb (N, 3, size, size), opacity.
 
         ``c2w`` (N, 4, 4) are OpenCV camera-to-network-frame poses, ``intrinsics`` (N, 3, 3) normalized.
@@ -106,7 +146,7 @@ class TactileLRM(nn.Module):
         o, d = pixel_rays(c2w.to(planes.dtype), intrinsics.to(planes.dtype), resolution, top, left, size)
         if bg_color is None:
             bg_color = torch.ones(planes.shape[0], 3, device=planes.device, dtype=planes.dtype)
-        out = render_rays(lambda p: self.density_and_color(planes, p), o, d, self.config.samples_per_ray,
+        out = render_rays(lambda p: self.density_and_color(planes, p, pixels), o, d, self.config.samples_per_ray,
                           bg_color, deterministic=deterministic)
         n = planes.shape[0]
         return {"rgb": out["rgb"].reshape(n, size, size, 3).permute(0, 3, 1, 2),
@@ -122,17 +162,20 @@ class TactileLRM(nn.Module):
         """
         if self.trunk_frozen():  # paper's fine-tuning: no graph (and no memory) for the frozen trunk
             with torch.no_grad():
-                tokens = self.triplane_tokens(self.encode_image(image), camera)
+                image_tokens = self.encode_image(image)
+                tokens = self.triplane_tokens(image_tokens, camera)
         else:
-            tokens = self.triplane_tokens(self.encode_image(image), camera)
+            image_tokens = self.encode_image(image)
+            tokens = self.triplane_tokens(image_tokens, camera)
         planes = self.upsample(tokens)
+        pixels = self.pixel_context(image, image_tokens, camera)
         out: dict[str, torch.Tensor] = {"planes": planes}
         if points is not None:
-            out["field"] = self.tactile_field(planes, points)
+            out["field"] = self.tactile_field(planes, points, pixels)
         if ray_origins is not None and ray_dirs is not None:
             if bg_color is None:
                 bg_color = torch.ones(planes.shape[0], 3, device=planes.device, dtype=planes.dtype)
-            out.update(render_rays(lambda p: self.density_and_color(planes, p), ray_origins.to(planes.dtype),
+            out.update(render_rays(lambda p: self.density_and_color(planes, p, pixels), ray_origins.to(planes.dtype),
                                    ray_dirs.to(planes.dtype), self.config.samples_per_ray, bg_color,
                                    deterministic=deterministic))
         return out

@@ -125,13 +125,14 @@ def predict_field(model: TactileLRM, image: np.ndarray | torch.Tensor,
     _sync(device)
     t1 = time.perf_counter()
     planes = model.upsample(model.triplane_tokens(tokens, cam))
+    pixels = model.pixel_context(img, tokens, cam)
     _sync(device)
     t2 = time.perf_counter()
     shape = tuple(int(s) for s in grid_shape)
     if transform is None:
-        out = model.tactile_field_grid(planes, shape).float()
+        out = model.tactile_field_grid(planes, shape, pixels).float()
     elif not exact:
-        net_grid = model.tactile_field_grid(planes, shape).float()
+        net_grid = model.tactile_field_grid(planes, shape, pixels).float()
         pts = torch.from_numpy(_moved_grid(shape, transform)).to(device)
         # grid_sample's (x, y, z) index (W, H, D): our field is (D=x, H=y, W=z), so pass (z, y, x)
         out = torch.nn.functional.grid_sample(net_grid[None, None], pts.flip(-1).reshape(1, 1, 1, -1, 3),
@@ -141,7 +142,7 @@ def predict_field(model: TactileLRM, image: np.ndarray | torch.Tensor,
         pts_t = torch.from_numpy(_moved_grid(shape, transform)).to(device)
         out = torch.empty(pts_t.shape[0], dtype=torch.float32, device=device)
         for s in range(0, pts_t.shape[0], chunk):
-            out[s:s + chunk] = model.tactile_field(planes, pts_t[None, s:s + chunk])[0].float()
+            out[s:s + chunk] = model.tactile_field(planes, pts_t[None, s:s + chunk], pixels)[0].float()
     _sync(device)
     t3 = time.perf_counter()
     if timings is not None:

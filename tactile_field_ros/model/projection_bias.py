@@ -45,22 +45,30 @@ def triplane_cell_lines(resolution: int, samples: int, device: torch.device | No
 
 
 def project_points(camera: torch.Tensor, points: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """Normalized image coordinates (N, ..., 2) and depths (N, ...) of points (..., 3) in N 16-d cameras.
+    """Normalized image coordinates (N, ..., 2) and depths (N, ...) of points (..., 3) in N 16-d cameras."""
+    n = camera.shape[0]
+    flat = points.reshape(-1, 3).to(camera.dtype)
+    uv, depth = project_per_camera(camera, flat[None].expand(n, -1, -1))
+    shape = points.shape[:-1]
+    return uv.reshape(n, *shape, 2), depth.reshape(n, *shape)
+
+
+def project_per_camera(camera: torch.Tensor, points: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Normalized image coordinates (N, M, 2) and depths (N, M) of points (N, M, 3), row n in camera n.
 
     The camera feature holds the OpenGL camera-to-world top rows (camera looks down -z) and normalized
-    (fx, fy, cx, cy); image u runs right and v down, as ``camera.pixel_rays`` casts them.
+    (fx, fy, cx, cy); image u runs right and v down, as ``camera.pixel_rays`` casts them. A point behind the
+    camera (depth <= 0) gets a finite but meaningless (u, v): ``cross_attention_bias`` masks it by its depth;
+    ``pixel_features`` reads the image border there and also gets the depth itself.
     """
     n = camera.shape[0]
     c2w = camera[:, :12].reshape(n, 3, 4)
     rot_gl, origin = c2w[:, :, :3], c2w[:, :, 3]
-    flat = points.reshape(-1, 3).to(camera.dtype)
-    local = torch.einsum("nji,nmj->nmi", rot_gl, flat[None] - origin[:, None])  # R^T (p - t), OpenGL axes
+    local = torch.einsum("nji,nmj->nmi", rot_gl, points - origin[:, None])  # R^T (p - t), OpenGL axes
     x, y, depth = local[..., 0], -local[..., 1], -local[..., 2]  # to OpenCV: y down, z forward
     safe = depth.clamp_min(1e-6)
     fx, fy, cx, cy = (camera[:, 12 + i, None] for i in range(4))
-    uv = torch.stack([fx * x / safe + cx, fy * y / safe + cy], dim=-1)
-    shape = points.shape[:-1]
-    return uv.reshape(n, *shape, 2), depth.reshape(n, *shape)
+    return torch.stack([fx * x / safe + cx, fy * y / safe + cy], dim=-1), depth
 
 
 def cross_attention_bias(camera: torch.Tensor, resolution: int, patch_grid: int, sigma: float,

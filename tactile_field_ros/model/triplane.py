@@ -10,6 +10,8 @@ Linear/ReLU layers into raw sigma and rgb = sigmoid * 1.002 - 0.001 (MipNeRF cla
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import torch
 import torch.nn.functional as F
 from torch import nn
@@ -54,13 +56,14 @@ class OSGDecoder(nn.Module):
         return F.linear(h, last.weight[:1], last.bias[:1])[..., 0]
 
 
-def decode_points(decoder: OSGDecoder, planes: torch.Tensor, points: torch.Tensor, sigma_only: bool = False
-                  ) -> tuple[torch.Tensor, torch.Tensor | None]:
+def decode_points(decoder: OSGDecoder, planes: torch.Tensor, points: torch.Tensor, sigma_only: bool = False,
+                  extra_hidden: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor | None]:
     """Same result as ``decoder(sample_triplane(planes, points))``, computed in a cheaper order.
 
     The first decoder layer is linear and bilinear sampling is linear, so W0 [f_xy; f_xz; f_zy] equals the
     sum of the three planes first projected by their blocks of W0 and then sampled. That skips the
     (N, M, 3C) concatenation (a large copy in forward and backward) and the widest matmul.
+    ``extra_hidden`` (N, M, hidden), if given, is added before the first ReLU (``pixel_features``).
     Returns raw sigma (N, M) and rgb (N, M, 3) (None when ``sigma_only``).
     """
     n, _, c, h, w = planes.shape
@@ -73,6 +76,8 @@ def decode_points(decoder: OSGDecoder, planes: torch.Tensor, points: torch.Tenso
     feats = F.grid_sample(proj, coords.reshape(n * 3, 1, -1, 2).to(proj.dtype), mode="bilinear",
                           padding_mode="zeros", align_corners=False)
     hidden = feats.reshape(n, 3, hid, -1).sum(1).transpose(1, 2) + first.bias  # (N, M, hid)
+    if extra_hidden is not None:
+        hidden = hidden + extra_hidden
     z_ = decoder.net[1:-1](hidden)
     last: nn.Linear = decoder.net[-1]
     if sigma_only:
@@ -82,12 +87,15 @@ def decode_points(decoder: OSGDecoder, planes: torch.Tensor, points: torch.Tenso
 
 
 def raw_sigma_on_grid(decoder: OSGDecoder, planes: torch.Tensor, shape: tuple[int, int, int],
-                      slab: int = 2) -> torch.Tensor:
+                      slab: int = 2, extra_hidden: Callable[[torch.Tensor], torch.Tensor] | None = None
+                      ) -> torch.Tensor:
     """Raw sigma (D, H, W) on the regular grid of voxel centres over [-1, 1]^3, for one object (planes[0]).
 
     Exact and cheaper than sampling 10^6 points: the first decoder layer is linear and each plane depends on
     two axes only, so W0 [f_xy; f_xz; f_zy] = A[i, j] + B[i, k] + C[k, j]: three small 2-D samplings and a
-    broadcast sum replace D*H*W trilinear reads and the widest matmul.
+    broadcast sum replace D*H*W trilinear reads and the widest matmul. ``extra_hidden`` maps a slab's voxel
+    centres (1, slab*H*W, 3) to a term (1, slab*H*W, hidden) added before the first ReLU (``pixel_features``,
+    which is not separable and so is read per voxel).
     """
     d, h, w = shape
     _, _, c, _, _ = planes.shape
@@ -112,6 +120,10 @@ def raw_sigma_on_grid(decoder: OSGDecoder, planes: torch.Tensor, shape: tuple[in
     for s in range(0, d, slab):  # small slabs stay in cache; in-place ReLUs avoid extra passes over memory
         z = a[s:s + slab, :, None] + b[s:s + slab, None]
         z += cc[None]
+        if extra_hidden is not None:
+            e = min(s + slab, d)
+            pts = torch.stack(torch.meshgrid(ax[0][s:e], ax[1], ax[2], indexing="ij"), dim=-1).reshape(1, -1, 3)
+            z += extra_hidden(pts).reshape(e - s, h, w, -1)
         z.relu_()
         for lin in hidden:
             z = F.linear(z, lin.weight, lin.bias).relu_()
