@@ -140,7 +140,8 @@ class TactileLRM(nn.Module):
                deterministic: bool = False, pixels: PixelContext | None = None) -> dict[str, torch.Tensor]:
         """Render a size x size crop of a view imagined at ``resolution`` px: rgb (N, 3, size, size), opacity.
 
-        ``c2w`` (N, 4, 4) are OpenCV camera-to-network-frame poses, ``intrinsics`` (N, 3, 3) normalized.
+        ``c2w`` (N, 4, 4) are OpenCV camera-to-network-frame poses, ``intrinsics`` (N, 3, 3) normalized;
+        ``pixels`` is the source image's context for a model with ``pixel_features`` (``pixel_context``).
         """
         size = resolution if size is None else size
         o, d = pixel_rays(c2w.to(planes.dtype), intrinsics.to(planes.dtype), resolution, top, left, size)
