@@ -159,9 +159,10 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
     record = json.loads(record_path.read_text()) if record_path.is_file() else {}
     cfg = recipe(dataset, run, steps, variant)
     trained = run / "train_config.json"  # what train() ran with: a resumed or cached run must be the one asked
-    if trained.is_file():
-        for key, (was, asked) in variant.trained_with(json.loads(trained.read_text())).items():
-            raise SystemExit(f"{run}: trained with {key} {was!r}, not {asked!r}: use another --out")
+    differs = variant.trained_with(json.loads(trained.read_text())) if trained.is_file() else {}
+    if differs:
+        said = ", ".join(f"{key} {was!r}, not {asked!r}" for key, (was, asked) in differs.items())
+        raise SystemExit(f"{run}: trained with {said}: use another --out")
     record.update(train_views=variant.views, network_frame=variant.network_frame,
                   pixel_features=variant.pixel_features, seed=variant.seed)
     last = run / "checkpoints" / "last.json"
