@@ -62,6 +62,33 @@ def test_the_checkpoint_loads_as_saved(checkpoint: Path) -> None:
     assert load_optimizer_state(checkpoint, torch.optim.Adam(model.parameters()))
 
 
+def test_a_save_killed_half_way_leaves_the_previous_checkpoint_whole(checkpoint: Path, monkeypatch) -> None:
+    """A run killed while it writes ``last`` must resume from the checkpoint before, weights and moments intact."""
+    import tactile_field_ros.model.checkpoint as checkpoint_module
+
+    before = {f.name: f.read_bytes() for f in checkpoint.parent.iterdir()}
+    real_save = checkpoint_module.save_file
+
+    def killed_in_the_optimizer_file(tensors, filename, metadata=None):
+        if filename.endswith(".optim.safetensors.partial"):
+            Path(filename).write_bytes(b"\x00" * 100)  # half a file, then the signal
+            raise KeyboardInterrupt
+        real_save(tensors, filename, metadata=metadata)
+
+    monkeypatch.setattr(checkpoint_module, "save_file", killed_in_the_optimizer_file)
+    model, _ = load_checkpoint(checkpoint)
+    for p in model.parameters():
+        torch.nn.init.zeros_(p)
+    with pytest.raises(KeyboardInterrupt):
+        save_checkpoint(checkpoint, model, train_state={"step": 2}, optimizer=torch.optim.Adam(model.parameters()))
+    assert {f.name: f.read_bytes() for f in checkpoint.parent.iterdir()} == before  # nothing torn, nothing left
+    monkeypatch.setattr(checkpoint_module, "save_file", real_save)
+    save_checkpoint(checkpoint, model, train_state={"step": 2}, optimizer=torch.optim.Adam(model.parameters()))
+    assert sorted(f.name for f in checkpoint.parent.iterdir()) == sorted(before)  # renamed over, no temporaries
+    saved, meta = load_checkpoint(checkpoint)
+    assert meta["train_state"] == {"step": 2} and all(not p.any() for p in saved.parameters())
+
+
 @pytest.mark.parametrize("edit, match", [
     (lambda meta: [meta], r"micro\.json: expected a JSON object at the top level, got a list"),
     (lambda meta: {k: v for k, v in meta.items() if k != "model"}, r"micro\.json: missing key 'model'"),

@@ -75,21 +75,48 @@ def _optimizer_from_flat(tensors: dict[str, torch.Tensor], meta: object, source:
 
 def save_checkpoint(path: str | os.PathLike[str], model: TactileLRM, *, train_state: dict[str, Any] | None = None,
                     optimizer: torch.optim.Optimizer | None = None, extra: dict[str, Any] | None = None) -> Path:
-    """Write the weights (+ JSON config, optional optimizer state); returns the ``.safetensors`` path."""
+    """Write the weights (+ JSON config, optional optimizer state); returns the ``.safetensors`` path.
+
+    Every file is written beside its target and renamed over it only once all are complete, the JSON last:
+    a run killed while it checkpoints keeps the previous checkpoint whole (training resumes from it), and a
+    reader scoring ``last`` during training opens either the old files or the new ones, never a torn one.
+    """
     stem = checkpoint_stem(path)
     stem.parent.mkdir(parents=True, exist_ok=True)
     state = {k: v.detach().cpu().contiguous() for k, v in model.state_dict().items()}
-    save_file(state, str(stem.with_name(stem.name + ".safetensors")), metadata={"format": FORMAT})
     meta: dict[str, Any] = {"format": FORMAT, "model": model.config.to_dict(), "train_state": train_state or {},
                             "extra": extra or {}}
-    if optimizer is not None:
-        tensors, opt_meta = _optimizer_to_flat(optimizer)
-        save_file(tensors, str(stem.with_name(stem.name + ".optim.safetensors")))
-        meta["optimizer"] = opt_meta
-    tmp = stem.with_name(stem.name + ".json.tmp")
-    tmp.write_text(json.dumps(meta, indent=2))
-    tmp.replace(stem.with_name(stem.name + ".json"))
+    written: list[tuple[Path, Path]] = []  # (temporary, final), renamed in this order
+    try:
+        weights = _temporary_beside(stem, ".safetensors")
+        written.append(weights)
+        save_file(state, str(weights[0]), metadata={"format": FORMAT})
+        if optimizer is not None:
+            tensors, opt_meta = _optimizer_to_flat(optimizer)
+            moments = _temporary_beside(stem, ".optim.safetensors")
+            written.append(moments)
+            save_file(tensors, str(moments[0]))
+            meta["optimizer"] = opt_meta
+        config = _temporary_beside(stem, ".json")
+        written.append(config)
+        config[0].write_text(json.dumps(meta, indent=2))
+    except BaseException:
+        for temporary, _ in written:
+            temporary.unlink(missing_ok=True)
+        raise
+    for temporary, final in written:
+        temporary.replace(final)
     return stem.with_name(stem.name + ".safetensors")
+
+
+def _temporary_beside(stem: Path, suffix: str) -> tuple[Path, Path]:
+    """(where ``<stem><suffix>`` is written until it is complete, the file itself).
+
+    The temporary name ends in ``.partial`` so that nothing looking for ``*.safetensors`` or ``*.json`` takes
+    a half-written file for a checkpoint.
+    """
+    final = stem.with_name(stem.name + suffix)
+    return final.with_name(final.name + ".partial"), final
 
 
 def read_checkpoint_meta(path: str | os.PathLike[str]) -> dict[str, Any]:
