@@ -126,3 +126,44 @@ def test_scale_scores_keep_each_views_own_means(scale_bench, tmp_path):
         assert both["by_view"][str(v)] == pytest.approx(alone["by_view"][str(v)])
     for k in ("iou", "chamfer", "f1"):
         assert both[k] == pytest.approx((both["by_view"]["0"][k] + both["by_view"]["2"][k]) / 2)
+
+
+def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line(tmp_path, monkeypatch, capsys):
+    import dataclasses
+
+    import torch
+
+    from tactile_field_ros.model.checkpoint import save_checkpoint
+    from tactile_field_ros.model.dataset import write_dataset
+    from tactile_field_ros.model.network import TactileLRM
+    from tactile_field_ros.model.toy_data import MICRO_MODEL, toy_object_samples
+
+    progress = _load("training_progress")
+    run = tmp_path / "run"
+    samples = [dataclasses.replace(s, split="validation") if s.split == "test" else s
+               for s in toy_object_samples(4, views=3, image_size=16, grid=(10, 10, 10))]
+    write_dataset(run / "dataset_3", samples, progress=False)
+    torch.manual_seed(0)
+    model = TactileLRM(MICRO_MODEL)
+    last = run / "model_3" / "checkpoints" / "last"
+    save_checkpoint(last, model, train_state={"step": 40})
+    argv = ["training_progress.py", str(run), "--size", "3", "--train-objects", "2", "--score-views", "0", "2"]
+    monkeypatch.setattr(sys, "argv", argv)
+    progress.main()
+    log = run / "model_3" / "progress.jsonl"
+    (first,) = progress.read_progress(log)
+    assert first["step"] == 40 and first["train"]["objects"] == 2 and first["validation"]["objects"] == 1
+    scale = _load("learnability_scale")
+    alone = scale.score_split(last, run / "dataset_3", "validation", [0, 2], None)
+    assert first["validation"]["iou"] == pytest.approx(alone["iou"], abs=1e-4)  # a finished run's scoring
+    progress.main()  # the same step again: printed from the record, not scored or appended twice
+    assert len(log.read_text().splitlines()) == 1
+    with log.open("a") as f:
+        f.write('{"step": 8')  # a writer killed mid-line
+    save_checkpoint(last, model, train_state={"step": 80})
+    progress.main()
+    assert [r["step"] for r in progress.read_progress(log)] == [40, 80]
+    assert "not a JSON record" in capsys.readouterr().err and (run / "model_3" / "progress.png").is_file()
+    monkeypatch.setattr(sys, "argv", [argv[0], str(tmp_path / "elsewhere")])
+    with pytest.raises(SystemExit, match="no checkpoints/last.json yet"):
+        progress.main()

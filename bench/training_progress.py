@@ -1,0 +1,138 @@
+# Copyright 2026 The tactile_field_ros Authors
+# SPDX-License-Identifier: Apache-2.0
+"""A look at a learnability-scale run while it trains: its last checkpoint scored on train and validation.
+
+A 2.5-hour run is worth watching: whether the training split starts to fit (rung 2) and whether validation
+follows decides the next run long before this one ends. Each call scores the run's current
+``checkpoints/last`` as ``learnability_scale.py`` scores a finished model (the same ``score_split``) on the
+first ``--train-objects`` training objects and every validation object, appends the record to the run's
+``progress.jsonl`` (one per checkpoint step: a step already scored is printed, not scored again) and
+redraws ``progress.png`` (IoU and part-level Spearman against the step). Test is never scored here.
+
+Run it beside the training at equal niceness and one thread; it takes about a minute on the tiny model.
+
+Usage: nice -n 10 python bench/training_progress.py runs/rung2_fit_7k_30obj_objframe_36k [--size 30]
+       [--train-objects 6] [--score-views 0 7]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from tactile_field_ros.model.checkpoint import read_checkpoint_meta
+from tactile_field_ros.types import ValidationError
+
+SPLITS = ("train", "validation")
+METRICS = ("iou", "chamfer", "f1", "spearman")
+
+
+def _scale_bench() -> Any:
+    """``learnability_scale.py`` beside this file: its scoring and goals are the ones a finished run gets."""
+    spec = importlib.util.spec_from_file_location("learnability_scale", Path(__file__).with_name(
+        "learnability_scale.py"))
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+def read_progress(path: Path) -> list[dict[str, Any]]:
+    """The records of ``progress.jsonl``; a line cut off by a killed writer is skipped with a warning."""
+    records = []
+    if not path.is_file():
+        return records
+    for number, line in enumerate(path.read_text().splitlines(), 1):
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError:
+            print(f"warning: {path}:{number}: not a JSON record, skipped", file=sys.stderr)
+            continue
+        if isinstance(record, dict) and isinstance(record.get("step"), int):
+            records.append(record)
+    return records
+
+
+def score_now(scale: Any, run: Path, size: int, train_objects: int, views: list[int]) -> dict[str, Any]:
+    """The record of the run's current last checkpoint (step, per split IoU / Chamfer / F1 / Spearman)."""
+    stem = run / f"model_{size}" / "checkpoints" / "last"
+    step = int(read_checkpoint_meta(stem)["train_state"]["step"])
+    started = time.monotonic()
+    record: dict[str, Any] = {"step": step}
+    for split, limit in zip(SPLITS, (train_objects, None)):
+        scores = scale.score_split(stem, run / f"dataset_{size}", split, views, limit)
+        if scores["step"] != step:  # the training wrote a newer checkpoint between the two reads
+            raise ValidationError(f"{stem}: moved from step {step} to {scores['step']} while scored; run again")
+        record[split] = {k: round(float(scores[k]), 4) for k in METRICS} | {"objects": scores["objects"]}
+    record["seconds"] = round(time.monotonic() - started, 1)
+    return record
+
+
+def plot(records: list[dict[str, Any]], goals: tuple[float, float], path: Path) -> None:
+    """IoU and Spearman against the step, train and validation, with rung 2's goals."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
+    steps = [r["step"] for r in records]
+    for split, style in zip(SPLITS, ("o-", "s-")):
+        for ax, metric in zip(axes, ("iou", "spearman")):
+            ax.plot(steps, [r[split][metric] for r in records], style, label=split)
+    for ax, goal, name in zip(axes, goals, ("tau-averaged IoU", "Spearman, touched part levels")):
+        ax.axhline(goal, color="grey", ls=":", label="rung-2 goal (train)")
+        ax.set_xlabel("optimizer step")
+        ax.set_title(name)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main() -> None:
+    """Score the last checkpoint unless its step is on record; print the progress table; redraw the plot."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", type=Path, help="the --out of learnability_scale.py")
+    ap.add_argument("--size", type=int, default=30, help="which model_<size> of the run (training objects)")
+    ap.add_argument("--train-objects", type=int, default=6, help="training objects scored (the first ones)")
+    ap.add_argument("--score-views", type=int, nargs="+", default=[0, 7], help="source views scored per object")
+    ap.add_argument("--threads", type=int, default=1, help="torch threads (leave the training its cores)")
+    args = ap.parse_args()
+    if args.train_objects < 1 or args.threads < 1 or min(args.score_views) < 0:
+        raise SystemExit("--train-objects and --threads must be positive and --score-views indices >= 0")
+    torch.set_num_threads(args.threads)
+    scale = _scale_bench()
+    model_dir = args.run / f"model_{args.size}"
+    if not (model_dir / "checkpoints" / "last.json").is_file():
+        raise SystemExit(f"{model_dir}: no checkpoints/last.json yet (is this a learnability_scale.py --out, "
+                         f"and has its first epoch finished?)")
+    log = model_dir / "progress.jsonl"
+    records = read_progress(log)
+    step = int(read_checkpoint_meta(model_dir / "checkpoints" / "last")["train_state"]["step"])
+    if step not in {r["step"] for r in records}:
+        try:
+            record = score_now(scale, args.run, args.size, args.train_objects, args.score_views)
+        except ValidationError as exc:
+            raise SystemExit(str(exc)) from None
+        cut_off = log.is_file() and not log.read_bytes().endswith(b"\n") and log.stat().st_size > 0
+        with log.open("a") as f:  # after a line a killed writer cut off, on a line of its own
+            f.write(("\n" if cut_off else "") + json.dumps(record) + "\n")
+        records.append(record)
+    records.sort(key=lambda r: r["step"])
+    print(f"{'step':>7s} " + " ".join(f"{s + ' ' + m:>17s}" for s in SPLITS for m in ("IoU", "F1", "Spearman")))
+    for r in records:
+        print(f"{r['step']:7d} " + " ".join(f"{r[s][m]:17.3f}" for s in SPLITS for m in ("iou", "f1", "spearman")))
+    plot(records, (scale.GOAL_TRAIN_IOU, scale.GOAL_TRAIN_SPEARMAN), model_dir / "progress.png")
+    print(f"wrote {log} and {model_dir / 'progress.png'}")
+
+
+if __name__ == "__main__":
+    main()
