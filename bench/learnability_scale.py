@@ -184,29 +184,41 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
     return record
 
 
-def plot(records: list[dict[str, Any]], path: Path) -> None:
-    """IoU and part-level Spearman against training objects, per split."""
+Series = tuple[str, str, list[float], list[float], list[float]]  # label, style, x, IoU, Spearman
+
+
+def plot_iou_and_spearman(series: list[Series], x_label: str, path: Path, log_x: bool = False) -> None:
+    """Two panels, tau-averaged IoU and part-level Spearman, with rung 2's goals and the held-out target."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
-    sizes = [r["size"] for r in records]
-    for split, style in (("train", "o-"), ("validation", "s-"), ("test", "^-")):
-        axes[0].plot(sizes, [r["scores"][split]["iou"] for r in records], style, label=split)
-        axes[1].plot(sizes, [r["scores"][split]["spearman"] for r in records], style, label=split)
+    for label, style, xs, ious, spearmans in series:
+        axes[0].plot(xs, ious, style, label=label)
+        axes[1].plot(xs, spearmans, style, label=label)
     axes[0].axhline(GOAL_TRAIN_IOU, color="grey", ls=":", label="rung-2 goal (train)")
     axes[1].axhline(GOAL_TRAIN_SPEARMAN, color="grey", ls=":", label="rung-2 goal (train)")
     axes[1].axhline(GOAL_HELD_OUT_SPEARMAN, color="grey", ls="--", label="held-out target")
     for ax, name in zip(axes, ("tau-averaged IoU", "Spearman, touched part levels")):
-        ax.set_xscale("log")
-        ax.set_xlabel("training objects")
+        if log_x:
+            ax.set_xscale("log")
+        ax.set_xlabel(x_label)
         ax.set_title(name)
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def plot(records: list[dict[str, Any]], path: Path) -> None:
+    """IoU and part-level Spearman against training objects, per split."""
+    sizes = [r["size"] for r in records]
+    series = [(split, style, sizes, [r["scores"][split]["iou"] for r in records],
+               [r["scores"][split]["spearman"] for r in records])
+              for split, style in (("train", "o-"), ("validation", "s-"), ("test", "^-"))]
+    plot_iou_and_spearman(series, "training objects", path, log_x=True)
 
 
 def main() -> None:

@@ -7,7 +7,7 @@ follows decides the next run long before this one ends. Each call scores the run
 ``checkpoints/last`` as ``learnability_scale.py`` scores a finished model (the same ``score_split``) on the
 first ``--train-objects`` training objects and every validation object, appends the record to the run's
 ``progress.jsonl`` (one per checkpoint step: a step already scored is printed, not scored again) and
-redraws ``progress.png`` (IoU and part-level Spearman against the step). Test is never scored here.
+redraws ``progress.png`` (IoU and part-level Spearman against the step, with the goals). Test is never scored here.
 
 Run it beside the training at equal niceness and one thread; it takes about a minute on the tiny model.
 
@@ -75,26 +75,12 @@ def score_now(scale: Any, run: Path, size: int, train_objects: int, views: list[
     return record
 
 
-def plot(records: list[dict[str, Any]], goals: tuple[float, float], path: Path) -> None:
-    """IoU and Spearman against the step, train and validation, with rung 2's goals."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
+def plot(scale: Any, records: list[dict[str, Any]], path: Path) -> None:
+    """IoU and Spearman against the step, train and validation, drawn as the learning curve is."""
     steps = [r["step"] for r in records]
-    for split, style in zip(SPLITS, ("o-", "s-")):
-        for ax, metric in zip(axes, ("iou", "spearman")):
-            ax.plot(steps, [r[split][metric] for r in records], style, label=split)
-    for ax, goal, name in zip(axes, goals, ("tau-averaged IoU", "Spearman, touched part levels")):
-        ax.axhline(goal, color="grey", ls=":", label="rung-2 goal (train)")
-        ax.set_xlabel("optimizer step")
-        ax.set_title(name)
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    series = [(split, style, steps, [r[split]["iou"] for r in records], [r[split]["spearman"] for r in records])
+              for split, style in zip(SPLITS, ("o-", "s-"))]
+    scale.plot_iou_and_spearman(series, "optimizer step", path)
 
 
 def main() -> None:
@@ -130,7 +116,7 @@ def main() -> None:
     print(f"{'step':>7s} " + " ".join(f"{s + ' ' + m:>17s}" for s in SPLITS for m in ("IoU", "F1", "Spearman")))
     for r in records:
         print(f"{r['step']:7d} " + " ".join(f"{r[s][m]:17.3f}" for s in SPLITS for m in ("iou", "f1", "spearman")))
-    plot(records, (scale.GOAL_TRAIN_IOU, scale.GOAL_TRAIN_SPEARMAN), model_dir / "progress.png")
+    plot(scale, records, model_dir / "progress.png")
     print(f"wrote {log} and {model_dir / 'progress.png'}")
 
 
