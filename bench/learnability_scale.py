@@ -193,6 +193,7 @@ def plot_iou_and_spearman(series: list[Series], x_label: str, path: Path, log_x:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
     for label, style, xs, ious, spearmans in series:
@@ -202,8 +203,10 @@ def plot_iou_and_spearman(series: list[Series], x_label: str, path: Path, log_x:
     axes[1].axhline(GOAL_TRAIN_SPEARMAN, color="grey", ls=":", label="rung-2 goal (train)")
     axes[1].axhline(GOAL_HELD_OUT_SPEARMAN, color="grey", ls="--", label="held-out target")
     for ax, name in zip(axes, ("tau-averaged IoU", "Spearman, touched part levels")):
-        if log_x:
+        if log_x:  # ticks at the sizes trained, written as numbers (not 3 x 10^1)
             ax.set_xscale("log")
+            ax.set_xticks(series[0][2], [str(x) for x in series[0][2]])
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel(x_label)
         ax.set_title(name)
         ax.legend(fontsize=7)
