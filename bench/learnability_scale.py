@@ -19,6 +19,8 @@ Each model is scored once on each split; recipes are chosen on validation, never
 Scoring views: the source views ``--score-views`` of each object (train: the first ``--train-objects-scored``
 objects), predicted as ``tactile-field evaluate`` does (object-frame grid resampled, ``exact=False``).
 
+While a size trains, ``bench/training_progress.py OUT`` scores its last checkpoint on train and validation.
+
 Variants of the recipe (``Variant``; each needs its own ``--out``, and a run on disk trained otherwise is refused):
 ``--train-views``, ``--network-frame``, ``--pixel-features``, ``--seed`` (a second seed tells a change from noise).
 
