@@ -14,6 +14,8 @@ from which one dataset per training-set size is assembled (the first N training 
 test are the same for every size). One model per size, trained with the same recipe and the same number
 of optimizer steps (the best rung-1 recipe: 64^2 triplanes, the soft IoU over the evaluation taus, 4x the
 voxel samples), resumable: an interrupted run continues from its last checkpoint, and scores are cached.
+Every epoch's weights are also kept (``checkpoints/step_<step>``, 10 MB for tiny): a long run's validation
+may peak early, and its stopping step is then chosen on validation afterwards, not rerun.
 Each model is scored once on each split; recipes are chosen on validation, never on test.
 
 Scoring views: the source views ``--score-views`` of each object (train: the first ``--train-objects-scored``
@@ -104,7 +106,7 @@ def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = N
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
-               views=variant.views, seed=variant.seed, max_minutes=None, checkpoint_every=1, keep_checkpoints=False,
+               views=variant.views, seed=variant.seed, max_minutes=None, checkpoint_every=1, keep_checkpoints=True,
                resume=True, device="cpu",
                num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=ON_TERMINAL, log_every=20, name="model")
     return cfg

@@ -7,12 +7,14 @@ follows decides the next run long before this one ends. Each call scores the run
 ``checkpoints/last`` as ``learnability_scale.py`` scores a finished model (the same ``score_split``) on the
 first ``--train-objects`` training objects and every validation object, appends the record to the run's
 ``progress.jsonl`` (one per checkpoint step: a step already scored is printed, not scored again) and
-redraws ``progress.png`` (IoU and part-level Spearman against the step, with the goals). Test is never scored here.
+redraws ``progress.png`` (IoU and part-level Spearman against the step, with the goals). With ``--kept`` it
+also scores every kept epoch checkpoint (``checkpoints/step_*``) not yet on record, so the step where
+validation peaked can be found after the run. Test is never scored here.
 
 Run it beside the training at equal niceness and one thread; it takes about a minute on the tiny model.
 
 Usage: nice -n 10 python bench/training_progress.py runs/rung2_fit_7k_30obj_objframe_36k [--size 30]
-       [--train-objects 6] [--score-views 0 7]
+       [--train-objects 6] [--score-views 0 7] [--kept]
 """
 
 from __future__ import annotations
@@ -60,19 +62,30 @@ def read_progress(path: Path) -> list[dict[str, Any]]:
     return records
 
 
-def score_now(scale: Any, run: Path, size: int, train_objects: int, views: list[int]) -> dict[str, Any]:
-    """The record of the run's current last checkpoint (step, per split IoU / Chamfer / F1 / Spearman)."""
-    stem = run / f"model_{size}" / "checkpoints" / "last"
-    step = int(read_checkpoint_meta(stem)["train_state"]["step"])
+def score_checkpoint(scale: Any, stem: Path, dataset: Path, train_objects: int, views: list[int]) -> dict[str, Any]:
+    """The record of one checkpoint (step, per split IoU / Chamfer / F1 / Spearman)."""
+    step = checkpoint_step(stem)
     started = time.monotonic()
     record: dict[str, Any] = {"step": step}
     for split, limit in zip(SPLITS, (train_objects, None)):
-        scores = scale.score_split(stem, run / f"dataset_{size}", split, views, limit)
+        scores = scale.score_split(stem, dataset, split, views, limit)
         if scores["step"] != step:  # the training wrote a newer checkpoint between the two reads
             raise ValidationError(f"{stem}: moved from step {step} to {scores['step']} while scored; run again")
         record[split] = {k: round(float(scores[k]), 4) for k in METRICS} | {"objects": scores["objects"]}
     record["seconds"] = round(time.monotonic() - started, 1)
     return record
+
+
+def checkpoint_step(stem: Path) -> int:
+    """The optimizer step a checkpoint was written at."""
+    return int(read_checkpoint_meta(stem)["train_state"]["step"])
+
+
+def append(log: Path, record: dict[str, Any]) -> None:
+    """One record on a line of its own, also after a line a killed writer cut off."""
+    cut_off = log.is_file() and log.stat().st_size > 0 and not log.read_bytes().endswith(b"\n")
+    with log.open("a") as f:
+        f.write(("\n" if cut_off else "") + json.dumps(record) + "\n")
 
 
 def plot(scale: Any, records: list[dict[str, Any]], path: Path) -> None:
@@ -91,6 +104,8 @@ def main() -> None:
     ap.add_argument("--train-objects", type=int, default=6, help="training objects scored (the first ones)")
     ap.add_argument("--score-views", type=int, nargs="+", default=[0, 7], help="source views scored per object")
     ap.add_argument("--threads", type=int, default=1, help="torch threads (leave the training its cores)")
+    ap.add_argument("--kept", action="store_true",
+                    help="also score every kept epoch checkpoint (checkpoints/step_*) not yet on record")
     args = ap.parse_args()
     if args.train_objects < 1 or args.threads < 1 or min(args.score_views) < 0:
         raise SystemExit("--train-objects and --threads must be positive and --score-views indices >= 0")
@@ -102,15 +117,18 @@ def main() -> None:
                          f"and has its first epoch finished?)")
     log = model_dir / "progress.jsonl"
     records = read_progress(log)
-    step = int(read_checkpoint_meta(model_dir / "checkpoints" / "last")["train_state"]["step"])
-    if step not in {r["step"] for r in records}:
+    stems = [model_dir / "checkpoints" / "last"]
+    if args.kept:  # the kept epochs' weights, oldest first (their names sort by step)
+        stems = sorted(p.with_suffix("") for p in (model_dir / "checkpoints").glob("step_*.json")) + stems
+    for stem in stems:
+        if checkpoint_step(stem) in {r["step"] for r in records}:
+            continue
         try:
-            record = score_now(scale, args.run, args.size, args.train_objects, args.score_views)
+            record = score_checkpoint(scale, stem, args.run / f"dataset_{args.size}", args.train_objects,
+                                      args.score_views)
         except ValidationError as exc:
             raise SystemExit(str(exc)) from None
-        cut_off = log.is_file() and not log.read_bytes().endswith(b"\n") and log.stat().st_size > 0
-        with log.open("a") as f:  # after a line a killed writer cut off, on a line of its own
-            f.write(("\n" if cut_off else "") + json.dumps(record) + "\n")
+        append(log, record)
         records.append(record)
     records.sort(key=lambda r: r["step"])
     print(f"{'step':>7s} " + " ".join(f"{s + ' ' + m:>17s}" for s in SPLITS for m in ("IoU", "F1", "Spearman")))

@@ -164,6 +164,12 @@ def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line
     progress.main()
     assert [r["step"] for r in progress.read_progress(log)] == [40, 80]
     assert "not a JSON record" in capsys.readouterr().err and (run / "model_3" / "progress.png").is_file()
+    save_checkpoint(last.with_name("step_0000060"), model, train_state={"step": 60})  # a kept epoch
+    progress.main()  # without --kept only last is looked at
+    assert [r["step"] for r in progress.read_progress(log)] == [40, 80]
+    monkeypatch.setattr(sys, "argv", [*argv, "--kept"])
+    progress.main()
+    assert sorted(r["step"] for r in progress.read_progress(log)) == [40, 60, 80]
     monkeypatch.setattr(sys, "argv", [argv[0], str(tmp_path / "elsewhere")])
     with pytest.raises(SystemExit, match="no checkpoints/last.json yet"):
         progress.main()
