@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -62,9 +63,9 @@ def read_progress(path: Path) -> list[dict[str, Any]]:
     return records
 
 
-def score_checkpoint(scale: Any, stem: Path, dataset: Path, train_objects: int, views: list[int]) -> dict[str, Any]:
-    """The record of one checkpoint (step, per split IoU / Chamfer / F1 / Spearman)."""
-    step = checkpoint_step(stem)
+def score_checkpoint(scale: Any, stem: Path, step: int, dataset: Path, train_objects: int,
+                     views: list[int]) -> dict[str, Any]:
+    """The record of checkpoint ``stem``, written at ``step`` (per split IoU / Chamfer / F1 / Spearman)."""
     started = time.monotonic()
     record: dict[str, Any] = {"step": step}
     for split, limit in zip(SPLITS, (train_objects, None)):
@@ -83,7 +84,11 @@ def checkpoint_step(stem: Path) -> int:
 
 def append(log: Path, record: dict[str, Any]) -> None:
     """One record on a line of its own, also after a line a killed writer cut off."""
-    cut_off = log.is_file() and log.stat().st_size > 0 and not log.read_bytes().endswith(b"\n")
+    cut_off = False
+    if log.is_file() and log.stat().st_size > 0:
+        with log.open("rb") as f:
+            f.seek(-1, os.SEEK_END)
+            cut_off = f.read(1) != b"\n"
     with log.open("a") as f:
         f.write(("\n" if cut_off else "") + json.dumps(record) + "\n")
 
@@ -120,16 +125,19 @@ def main() -> None:
     stems = [model_dir / "checkpoints" / "last"]
     if args.kept:  # the kept epochs' weights, oldest first (their names sort by step)
         stems = sorted(p.with_suffix("") for p in (model_dir / "checkpoints").glob("step_*.json")) + stems
+    on_record = {r["step"] for r in records}
     for stem in stems:
-        if checkpoint_step(stem) in {r["step"] for r in records}:
+        step = checkpoint_step(stem)
+        if step in on_record:
             continue
         try:
-            record = score_checkpoint(scale, stem, args.run / f"dataset_{args.size}", args.train_objects,
+            record = score_checkpoint(scale, stem, step, args.run / f"dataset_{args.size}", args.train_objects,
                                       args.score_views)
         except ValidationError as exc:
             raise SystemExit(str(exc)) from None
         append(log, record)
         records.append(record)
+        on_record.add(step)
     records.sort(key=lambda r: r["step"])
     print(f"{'step':>7s} " + " ".join(f"{s + ' ' + m:>17s}" for s in SPLITS for m in ("IoU", "F1", "Spearman")))
     for r in records:
