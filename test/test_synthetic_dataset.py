@@ -90,6 +90,21 @@ def test_a_rerun_resumes_and_subsets_take_the_first_training_objects(built: tupl
         assemble(out, out / "too_many", params, train_objects=4)
 
 
+def test_samples_an_earlier_population_named_are_counted_as_the_reason_for_too_few(built: tuple,
+                                                                                    tmp_path: Path) -> None:
+    out, params, _ = built
+    import shutil
+
+    copy = tmp_path / "copy"
+    shutil.copytree(out / "samples", copy / "samples")
+    member = sample_dir(copy, "train", build_member("train", 1).name)
+    member.rename(member.with_name("train-heavy-retired_template-1"))  # as if its template had since changed
+    with pytest.raises(ValidationError, match=r"only 2 built .*\(1 training samples there are not members"):
+        assemble(copy, copy / "dataset", params, train_objects=3)
+    with pytest.raises(ValidationError, match=r"only 3 built under \S+$"):  # nothing stray: no hint
+        assemble(out, out / "too_many", params, train_objects=4)
+
+
 def test_an_object_that_cannot_be_fused_is_kept_as_a_reason(built: tuple, tmp_path: Path) -> None:
     out, params, _ = built
     name = build_member("train", 0).name

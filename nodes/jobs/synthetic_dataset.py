@@ -215,6 +215,24 @@ def _load_sample(path: Path) -> ObjectSample:
                         arrays["intrinsics"], arrays["field"], entry["metadata"], arrays.get("part_labels"))
 
 
+def _strangers_hint(out: Path, params: SyntheticDatasetParams) -> str:
+    """Why fewer are built than are on disk: samples named by an earlier population are not its members.
+
+    Sample names come from the population's templates, so a population that gained or reordered templates
+    names other objects at the same indices; the old samples stay on disk but are never chosen.
+    """
+    from tactile_field_ros.synth.population import member_recipe
+
+    members = {member_recipe(split, index, params.population_seed).name for split, index in jobs(params)
+               if split == "train"}
+    on_disk = [p.parent.name for p in (out / "samples" / "train").glob("*/manifest.json")]
+    strangers = sum(name not in members for name in on_disk)
+    if not strangers:
+        return ""
+    return (f" ({strangers} training samples there are not members of today's population, most likely built "
+            "before its templates changed; rerunning `tactile-field synth-dataset` on it builds the missing members)")
+
+
 def assemble(out: str | Path, dataset: str | Path, params: SyntheticDatasetParams,
              train_objects: int | None = None) -> Path:
     """Write ``dataset`` from the samples under ``out``; returns the manifest path.
@@ -241,7 +259,8 @@ def assemble(out: str | Path, dataset: str | Path, params: SyntheticDatasetParam
         elif path.with_name(f"{name}.skip").is_file():
             skipped.append(f"{name}: {path.with_name(f'{name}.skip').read_text()}")
     if train_objects is not None and counts["train"] < train_objects:
-        raise ValidationError(f"train_objects: {train_objects} asked, only {counts['train']} built under {out}")
+        raise ValidationError(f"train_objects: {train_objects} asked, only {counts['train']} built under {out}"
+                              f"{_strangers_hint(out, params)}")
     if not chosen:
         raise ValidationError(f"{out}: no samples built yet")
     from tactile_field_ros.synth.population import describe_population
