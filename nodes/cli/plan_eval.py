@@ -16,8 +16,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="RRT* planning trials over predicted fields, judged on ground truth (paper Table II)",
         description="Reads FIELDS_DIR/<object_id>/gt.npz and <method>.npz field files (metadata 'kind' in "
         "plant/light/heavy), plans start→goal across a circle of radius 1.5 around each object on the "
-        "method's field, checks every path against the ground-truth collision space, prints Table II, "
-        "and writes OUT/table2.json and OUT/paths_<object_id>.png.",
+        "method's field, checks every path against the ground-truth collision space, prints Table II "
+        "and each method's paired success against photometric_only, and writes OUT/table2.json and "
+        "OUT/paths_<object_id>.png.",
     )
     p.add_argument("fields_dir", help="directory of <object_id>/{gt,ours,photometric_only,gt_occupancy}.npz")
     p.add_argument("--out", default="plan_eval_out", help="output directory (default: %(default)s)")
@@ -45,7 +46,7 @@ def _check_options(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the trials, print the table; exit 0 when every requested file was read."""
-    from tactile_field_ros.planning.plan_eval import format_table2, run_plan_eval
+    from tactile_field_ros.planning.plan_eval import format_paired, format_table2, run_plan_eval
     from tactile_field_ros_nodes.jobs.outputs import check_output_dir
 
     check_output_dir(args.out)
@@ -55,5 +56,9 @@ def run(args: argparse.Namespace) -> int:
         time_limit=args.time_limit, figures=not args.no_figures,
     )
     print(format_table2(result))
+    paired = format_paired(result)
+    if paired:
+        print("\nsame problems, same planner seeds (McNemar's exact test on the trials only one method solved):")
+        print(paired)
     print(f"wrote {args.out}/table2.json" + "".join(f"\nwrote {f}" for f in result["figures"]))
     return 0

@@ -18,12 +18,15 @@ from tqdm import tqdm
 
 from tactile_field_ros.field_io import load_field
 from tactile_field_ros.planning.figures import plot_paths
+from tactile_field_ros.planning.paired import paired_success
 from tactile_field_ros.planning.trials import TRIAL_HEIGHTS, TrialResult, planning_trials, summarize_trials
 from tactile_field_ros.validation import ValidationError
 
-__all__ = ["DEFAULT_METHODS", "DEFAULT_TAUS", "discover_objects", "format_table2", "run_plan_eval"]
+__all__ = ["DEFAULT_METHODS", "DEFAULT_TAUS", "PAIRED_REFERENCE", "discover_objects", "format_paired",
+           "format_table2", "run_plan_eval"]
 
 DEFAULT_METHODS = ("ours", "photometric_only", "gt_occupancy")
+PAIRED_REFERENCE = "photometric_only"  # the paper's baseline: every other method's success is compared with it
 DEFAULT_TAUS = (0.09, 0.3)
 KIND_ORDER = ("plant", "light", "heavy")
 
@@ -65,6 +68,7 @@ def run_plan_eval(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     pooled: dict[tuple[str, str, float], list[TrialResult]] = {}
+    by_object: dict[tuple[str, str, float], list[TrialResult]] = {}
     per_object: dict[str, dict] = {}
     jobs = [(oid, m, tau) for oid, o in objects.items() for m in o["methods"] for tau in taus]
     bar = tqdm(jobs, desc="plan-eval", disable=not progress)
@@ -83,7 +87,9 @@ def run_plan_eval(
             keep_points=figures,
         )
         pooled.setdefault((method, obj["kind"], tau), []).extend(res)
-        per_object.setdefault(oid, {"kind": obj["kind"]})[f"{method}@{tau:g}"] = summarize_trials(res)
+        by_object[oid, method, tau] = res
+        per_object.setdefault(oid, {"kind": obj["kind"]})[f"{method}@{tau:g}"] = {
+            **summarize_trials(res), "trial_success": [r.success for r in res]}
         first = next((r for r in res if r.planned), None)
         if figures and first is not None:
             fig_paths.setdefault(oid, {})[f"{method} τ={tau:g} ({'ok' if first.success else 'hit'})"] = first.points
@@ -95,6 +101,7 @@ def run_plan_eval(
         "methods": [m for m in methods if m in cells],
         "kinds": [k for k in KIND_ORDER if any(k in cells[m] for m in cells)],
         "cells": cells,
+        "paired": _paired_cells(objects, by_object, taus),
         "per_object": per_object,
         "settings": {"n_trials": n_trials, "seed": seed, "time_limit": time_limit, "pairing": "antipodal"},
     }
@@ -108,6 +115,39 @@ def run_plan_eval(
         )
         result["figures"].append(str(png))
     return result
+
+
+def _paired_cells(objects: dict[str, dict], by_object: dict[tuple[str, str, float], list[TrialResult]],
+                  taus: Sequence[float]) -> dict[str, dict[str, dict[str, dict]]]:
+    """Paired counts against :data:`PAIRED_REFERENCE` as method -> kind -> tau, over objects with both."""
+    cells: dict[str, dict[str, dict[str, dict]]] = {}
+    methods = sorted({m for _, m, _ in by_object} - {PAIRED_REFERENCE})
+    for method in methods:
+        for kind in KIND_ORDER:
+            for tau in taus:
+                mine, theirs = [], []
+                for oid, obj in objects.items():
+                    if obj["kind"] == kind and (oid, method, tau) in by_object and (oid, PAIRED_REFERENCE, tau) \
+                            in by_object:
+                        mine += by_object[oid, method, tau]
+                        theirs += by_object[oid, PAIRED_REFERENCE, tau]
+                if mine:
+                    counts = paired_success(mine, theirs).as_dict()
+                    cells.setdefault(method, {}).setdefault(kind, {})[f"{tau:g}"] = counts
+    return cells
+
+
+def format_paired(result: dict) -> str:
+    """One line per paired cell: who alone succeeded how often, and the exact p-value of that split."""
+    lines = []
+    for method, kinds in result.get("paired", {}).items():
+        for kind in KIND_ORDER:
+            for tau, c in kinds.get(kind, {}).items():
+                lines.append(
+                    f"{method} vs {PAIRED_REFERENCE}, {kind} τ={tau}: {c['both'] + c['only_method']} vs "
+                    f"{c['both'] + c['only_reference']} of {c['trials']} paired trials succeed; only {method} "
+                    f"{c['only_method']}, only {PAIRED_REFERENCE} {c['only_reference']}; exact p = {c['p_value']:.2f}")
+    return "\n".join(lines)
 
 
 def format_table2(result: dict) -> str:
