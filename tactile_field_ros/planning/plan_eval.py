@@ -121,7 +121,7 @@ def _paired_cells(objects: dict[str, dict], by_object: dict[tuple[str, str, floa
                   taus: Sequence[float]) -> dict[str, dict[str, dict[str, dict]]]:
     """Paired counts against :data:`PAIRED_REFERENCE` as method -> kind -> tau, over objects with both."""
     cells: dict[str, dict[str, dict[str, dict]]] = {}
-    methods = sorted({m for _, m, _ in by_object} - {PAIRED_REFERENCE})
+    methods = list(dict.fromkeys(m for _, m, _ in by_object if m != PAIRED_REFERENCE))  # as asked
     for method in methods:
         for kind in KIND_ORDER:
             for tau in taus:
