@@ -146,7 +146,7 @@ def format_paired(result: dict) -> str:
                 lines.append(
                     f"{method} vs {PAIRED_REFERENCE}, {kind} τ={tau}: {c['both'] + c['only_method']} vs "
                     f"{c['both'] + c['only_reference']} of {c['trials']} paired trials succeed; only {method} "
-                    f"{c['only_method']}, only {PAIRED_REFERENCE} {c['only_reference']}; exact p = {c['p_value']:.2f}")
+                    f"{c['only_method']}, only {PAIRED_REFERENCE} {c['only_reference']}; exact p = {c['p_value']:.2g}")
     return "\n".join(lines)
 
 
