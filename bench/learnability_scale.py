@@ -24,7 +24,10 @@ objects), predicted as ``tactile-field evaluate`` does (object-frame grid resamp
 While a size trains, ``bench/training_progress.py OUT`` scores its last checkpoint on train and validation.
 
 Variants of the recipe (``Variant``; each needs its own ``--out``, and a run on disk trained otherwise is refused):
-``--train-views``, ``--network-frame``, ``--pixel-features``, ``--seed`` (a second seed tells a change from noise).
+``--train-views``, ``--network-frame``, ``--pixel-features``, ``--seed`` (a second seed tells a change from noise),
+``--mode photometric_only`` (the baseline trained on the same data, steps and views: its density is an
+occupancy, so the bench trains it and leaves its scoring to ``tactile-field evaluate --baseline``, which
+calibrates the occupancy level on training objects as for the shipped pair).
 
 Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
        [--steps 3000] [--network-frame object] [--pixel-features] [--seed 0] [--out runs/learnability_scale]
@@ -51,7 +54,7 @@ from tactile_field_ros.model.config import NETWORK_FRAMES
 from tactile_field_ros.model.dataset import load_object, read_manifest
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.predict import SourceCamera, predict_field
-from tactile_field_ros.model.training import load_train_config, train
+from tactile_field_ros.model.training import MODES, load_train_config, train
 from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParams, assemble
 
 REPO = Path(__file__).resolve().parents[1]
@@ -69,24 +72,33 @@ class Variant:
     tells whether fitting many objects is hard, or fitting one object from many viewpoints. ``network_frame``:
     the triplanes' frame (``config.NETWORK_FRAMES``). ``pixel_features``: the decoder also reads the source
     image per point (``model/pixel_features.py``). ``seed``: training's seed (init, order, samples).
+    ``mode``: the training mode (``training.MODES``): ours' full loss, or the photometric-only baseline's.
     """
 
     views: list[int] | None = None
     network_frame: str = "source"
     pixel_features: bool = False
     seed: int = 0
+    mode: str = "tactile"
+
+    @property
+    def scored_here(self) -> bool:
+        """Whether the bench scores the run: a photometric-only density is read as occupancy elsewhere."""
+        return self.mode != "photometric_only"
 
     def describe(self) -> str:
         """One phrase for the bench's header line."""
         views = "all views" if self.views is None else f"views {self.views}"
         pixels = ", pixel features" if self.pixel_features else ""
-        return f"{views}, {self.network_frame} frame{pixels}, seed {self.seed}"
+        loss = ", photometric loss only" if self.mode == "photometric_only" else ""
+        return f"{views}, {self.network_frame} frame{pixels}{loss}, seed {self.seed}"
 
     def trained_with(self, train_config: dict[str, Any]) -> dict[str, tuple[Any, Any]]:
         """Where a run's ``train_config.json`` differs from this variant: {key: (trained, asked)}."""
         model = train_config.get("model") or {}
         trained = {"views": train_config.get("views"), "network_frame": model.get("network_frame", "source"),
-                   "pixel_features": bool(model.get("pixel_features", False)), "seed": train_config.get("seed", 0)}
+                   "pixel_features": bool(model.get("pixel_features", False)), "seed": train_config.get("seed", 0),
+                   "mode": train_config.get("mode", "tactile")}
         return {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
 
 
@@ -98,6 +110,7 @@ def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = N
     keep = ("mode", "lr", "lr_min", "betas", "loss", "side_views", "patch_size", "render_res_min", "render_res_max",
             "bg_color", "voxel_samples", "object_fraction", "contact_fraction", "amp", "batch_size")
     cfg = {k: getattr(ours, k) for k in keep}
+    cfg["mode"] = variant.mode
     cfg.update(model={**(scratch.model if isinstance(scratch.model, dict) else {"preset": scratch.model}),
                       "triplane_upsample": 4, "network_frame": variant.network_frame,
                       "pixel_features": variant.pixel_features},
@@ -177,13 +190,16 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
         record["train_seconds"] = json.loads(last.read_text())["train_state"]["elapsed_s"]
         record["load_avg_1min"] = os.getloadavg()[0]
     stem = run / "model"
+    record["size"] = size
+    if not variant.scored_here:
+        record_path.write_text(json.dumps(record, indent=2))
+        return record
     for split, limit in (("train", train_scored), ("validation", None), ("test", None)):
         scored = record.get("scores", {}).get(split)
         if scored is None or (split == "train" and "by_view" not in scored):  # records from before by_view
             record.setdefault("scores", {})[split] = score_split(stem, dataset, split, score_views, limit)
             run.mkdir(parents=True, exist_ok=True)
             record_path.write_text(json.dumps(record, indent=2))
-    record["size"] = size
     record_path.write_text(json.dumps(record, indent=2))
     return record
 
@@ -243,6 +259,9 @@ def main() -> None:
     ap.add_argument("--pixel-features", action="store_true",
                     help="the decoder also reads the source image per point; use a fresh --out per choice")
     ap.add_argument("--seed", type=int, default=0, help="training seed; use a fresh --out per choice")
+    ap.add_argument("--mode", choices=MODES, default="tactile",
+                    help="ours' full loss, or the photometric-only baseline (trained, then scored by "
+                         "tactile-field evaluate --baseline); use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
     ap.add_argument("--reference", nargs="*", default=[], metavar="CHECKPOINT",
                     help="also score these checkpoints (e.g. the shipped ones) on validation and test, once each")
@@ -254,7 +273,7 @@ def main() -> None:
     build = json.loads((args.samples / "build_params.json").read_text())
     params = SyntheticDatasetParams(**{**build, "calibration": build.get("calibration", "")})
     args.out.mkdir(parents=True, exist_ok=True)
-    variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed)
+    variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed, args.mode)
     print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, "
           f"{variant.describe()}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
     records = []
@@ -267,6 +286,12 @@ def main() -> None:
             continue
         r = records[-1]
         print(f"size {size}: trained {r.get('train_seconds', 0):.0f} s", flush=True)
+    if not variant.scored_here:
+        for r in records:  # its occupancy level is calibrated on training objects there, as for the shipped pair
+            dataset, baseline = args.out / f"dataset_{r['size']}", args.out / f"model_{r['size']}" / "model"
+            print(f"size {r['size']}: score the pair on validation with: tactile-field evaluate OURS_MODEL "
+                  f"{dataset} --baseline {baseline} --split validation --out DIR")
+        return
     references = {}
     if args.reference and records:
         dataset = args.out / f"dataset_{records[0]['size']}"  # every size shares its validation and test objects

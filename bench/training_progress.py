@@ -120,6 +120,10 @@ def main() -> None:
     if not (model_dir / "checkpoints" / "last.json").is_file():
         raise SystemExit(f"{model_dir}: no checkpoints/last.json yet (is this a learnability_scale.py --out, "
                          f"and has its first epoch finished?)")
+    trained = model_dir / "train_config.json"
+    if trained.is_file() and json.loads(trained.read_text()).get("mode") == "photometric_only":
+        raise SystemExit(f"{model_dir}: a photometric-only run; its density is an occupancy, scored by "
+                         "tactile-field evaluate --baseline, not as a tactile field here")
     log = model_dir / "progress.jsonl"
     records = read_progress(log)
     stems = [model_dir / "checkpoints" / "last"]

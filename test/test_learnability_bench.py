@@ -89,6 +89,10 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     assert [k for k in vars(every) if vars(every)[k] != vars(framed)[k]] == ["model"]
     seeded = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(seed=3)))
     assert [k for k in vars(every) if vars(every)[k] != vars(seeded)[k]] == ["seed"] and seeded.seed == 3
+    baseline = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500,
+                                                    variant(mode="photometric_only")))
+    assert [k for k in vars(every) if vars(every)[k] != vars(baseline)[k]] == ["mode"]
+    assert every.mode == "tactile" and not variant(mode="photometric_only").scored_here
     # a run on disk is refused for what it was trained with; a run from before the options reads as their defaults
     trained = json.loads(json.dumps(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(seed=3))))
     assert variant(seed=3).trained_with(trained) == {}
@@ -97,6 +101,7 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     del trained["model"]["pixel_features"], trained["model"]["network_frame"]
     assert variant(seed=3).trained_with(trained) == {}
     assert variant(seed=3, pixel_features=True).trained_with(trained) == {"pixel_features": (False, True)}
+    assert variant(seed=3, mode="photometric_only").trained_with(trained) == {"mode": ("tactile", "photometric_only")}
     combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
     rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
                                **combined})
