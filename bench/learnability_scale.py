@@ -30,7 +30,8 @@ occupancy, so the bench trains it and leaves its scoring to ``tactile-field eval
 calibrates the occupancy level on training objects as for the shipped pair).
 
 Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
-       [--steps 3000] [--network-frame object] [--pixel-features] [--seed 0] [--out runs/learnability_scale]
+       [--steps 3000] [--network-frame object] [--pixel-features] [--seed 0] [--mode photometric_only]
+       [--out runs/learnability_scale]
 """
 
 from __future__ import annotations
