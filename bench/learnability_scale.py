@@ -208,8 +208,13 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
 Series = tuple[str, str, list[float], list[float], list[float]]  # label, style, x, IoU, Spearman
 
 
-def plot_iou_and_spearman(series: list[Series], x_label: str, path: Path, log_x: bool = False) -> None:
-    """Two panels, tau-averaged IoU and part-level Spearman, with rung 2's goals and the held-out target."""
+def plot_iou_and_spearman(series: list[Series], x_label: str, path: Path, log_x: bool = False,
+                          references: dict[str, tuple[float, float]] | None = None) -> None:
+    """Two panels, tau-averaged IoU and part-level Spearman, with rung 2's goals and the held-out target.
+
+    ``references``: label -> (IoU, Spearman) of a fixed model (e.g. the shipped one on validation), drawn as a
+    level line, so a curve is read against what a run must beat.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -223,6 +228,9 @@ def plot_iou_and_spearman(series: list[Series], x_label: str, path: Path, log_x:
     axes[0].axhline(GOAL_TRAIN_IOU, color="grey", ls=":", label="rung-2 goal (train)")
     axes[1].axhline(GOAL_TRAIN_SPEARMAN, color="grey", ls=":", label="rung-2 goal (train)")
     axes[1].axhline(GOAL_HELD_OUT_SPEARMAN, color="grey", ls="--", label="held-out target")
+    for (label, (iou, spearman)), color in zip((references or {}).items(), ("tab:green", "tab:red", "tab:purple")):
+        axes[0].axhline(iou, color=color, ls="-.", label=label)
+        axes[1].axhline(spearman, color=color, ls="-.", label=label)
     for ax, name in zip(axes, ("tau-averaged IoU", "Spearman, touched part levels")):
         if log_x:  # ticks at the sizes trained, written as numbers (not 3 x 10^1)
             ax.set_xscale("log")

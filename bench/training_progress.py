@@ -9,12 +9,15 @@ first ``--train-objects`` training objects and every validation object, appends 
 ``progress.jsonl`` (one per checkpoint step: a step already scored is printed, not scored again) and
 redraws ``progress.png`` (IoU and part-level Spearman against the step, with the goals). With ``--kept`` it
 also scores every kept epoch checkpoint (``checkpoints/step_*``) not yet on record, so the step where
-validation peaked can be found after the run. Test is never scored here.
+validation peaked can be found after the run. ``--reference CHECKPOINT`` scores a fixed model (the shipped
+one, say) once on validation, kept in ``progress_references.json``, and draws it as a level line: the curve
+is read against what the run must beat. Test is never scored here.
 
 Run it beside the training at equal niceness and one thread; it takes about a minute on the tiny model.
 
 Usage: nice -n 10 python bench/training_progress.py runs/rung2_fit_7k_30obj_objframe_36k [--size 30]
        [--train-objects 6] [--score-views 0 7] [--kept]
+       [--reference tactile_field_ros/model/weights/tiny_tactile]
 """
 
 from __future__ import annotations
@@ -93,12 +96,26 @@ def append(log: Path, record: dict[str, Any]) -> None:
         f.write(("\n" if cut_off else "") + json.dumps(record) + "\n")
 
 
-def plot(scale: Any, records: list[dict[str, Any]], path: Path) -> None:
+def score_references(scale: Any, stems: list[Path], dataset: Path, views: list[int],
+                     cache: Path) -> dict[str, dict[str, float]]:
+    """Validation scores of fixed checkpoints, each scored once: {stem: {iou, chamfer, f1, spearman}}."""
+    scored = json.loads(cache.read_text()) if cache.is_file() else {}
+    for stem in stems:
+        if str(stem) not in scored:
+            scores = scale.score_split(stem, dataset, "validation", views, None)
+            scored[str(stem)] = {k: round(float(scores[k]), 4) for k in METRICS} | {"objects": scores["objects"]}
+            cache.write_text(json.dumps(scored, indent=2))
+    return {str(stem): scored[str(stem)] for stem in stems}
+
+
+def plot(scale: Any, records: list[dict[str, Any]], path: Path,
+         references: dict[str, dict[str, float]] | None = None) -> None:
     """IoU and Spearman against the step, train and validation, drawn as the learning curve is."""
     steps = [r["step"] for r in records]
     series = [(split, style, steps, [r[split]["iou"] for r in records], [r[split]["spearman"] for r in records])
               for split, style in zip(SPLITS, ("o-", "s-"))]
-    scale.plot_iou_and_spearman(series, "optimizer step", path)
+    levels = {f"{Path(stem).name} (validation)": (r["iou"], r["spearman"]) for stem, r in (references or {}).items()}
+    scale.plot_iou_and_spearman(series, "optimizer step", path, references=levels)
 
 
 def main() -> None:
@@ -111,6 +128,8 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1, help="torch threads (leave the training its cores)")
     ap.add_argument("--kept", action="store_true",
                     help="also score every kept epoch checkpoint (checkpoints/step_*) not yet on record")
+    ap.add_argument("--reference", type=Path, nargs="*", default=[], metavar="CHECKPOINT",
+                    help="fixed checkpoints (e.g. the shipped tiny_tactile) scored once on validation and drawn")
     args = ap.parse_args()
     if args.train_objects < 1 or args.threads < 1 or min(args.score_views) < 0:
         raise SystemExit("--train-objects and --threads must be positive and --score-views indices >= 0")
@@ -143,10 +162,18 @@ def main() -> None:
         records.append(record)
         on_record.add(step)
     records.sort(key=lambda r: r["step"])
+    try:
+        references = score_references(scale, args.reference, args.run / f"dataset_{args.size}", args.score_views,
+                                      model_dir / "progress_references.json")
+    except (ValidationError, FileNotFoundError) as exc:
+        raise SystemExit(f"--reference: {exc}") from None
     print(f"{'step':>7s} " + " ".join(f"{s + ' ' + m:>17s}" for s in SPLITS for m in ("IoU", "F1", "Spearman")))
     for r in records:
         print(f"{r['step']:7d} " + " ".join(f"{r[s][m]:17.3f}" for s in SPLITS for m in ("iou", "f1", "spearman")))
-    plot(scale, records, model_dir / "progress.png")
+    for stem, r in references.items():
+        cells = [""] * 3 + [f"{r[m]:.3f}" for m in ("iou", "f1", "spearman")]  # under the validation columns
+        print(f"{'ref':>7s} " + " ".join(f"{c:>17s}" for c in cells) + f"   {Path(stem).name}")
+    plot(scale, records, model_dir / "progress.png", references)
     print(f"wrote {log} and {model_dir / 'progress.png'}")
 
 

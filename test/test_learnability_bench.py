@@ -176,6 +176,19 @@ def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line
     monkeypatch.setattr(sys, "argv", [*argv, "--kept"])
     progress.main()
     assert sorted(r["step"] for r in progress.read_progress(log)) == [40, 60, 80]
+    reference = tmp_path / "shipped"
+    torch.manual_seed(1)
+    save_checkpoint(reference, TactileLRM(MICRO_MODEL), train_state={"step": 7})
+    capsys.readouterr()
+    monkeypatch.setattr(sys, "argv", [*argv, "--reference", str(reference)])
+    progress.main()
+    cache = json.loads((run / "model_3" / "progress_references.json").read_text())
+    scored = scale.score_split(reference, run / "dataset_3", "validation", [0, 2], None)
+    assert cache[str(reference)]["iou"] == pytest.approx(scored["iou"], abs=1e-4)
+    assert f"{cache[str(reference)]['iou']:.3f}" in capsys.readouterr().out.splitlines()[-2]
+    monkeypatch.setattr(sys, "argv", [*argv, "--reference", str(tmp_path / "missing")])
+    with pytest.raises(SystemExit, match="--reference: .*missing"):
+        progress.main()
     monkeypatch.setattr(sys, "argv", [argv[0], str(tmp_path / "elsewhere")])
     with pytest.raises(SystemExit, match="no checkpoints/last.json yet"):
         progress.main()
