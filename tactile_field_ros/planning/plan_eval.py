@@ -120,19 +120,19 @@ def run_plan_eval(
 def _paired_cells(objects: dict[str, dict], by_object: dict[tuple[str, str, float], list[TrialResult]],
                   taus: Sequence[float]) -> dict[str, dict[str, dict[str, dict]]]:
     """Paired counts against :data:`PAIRED_REFERENCE` as method -> kind -> tau, over objects with both."""
+    pairs: dict[tuple[str, str, float], tuple[list[TrialResult], list[TrialResult]]] = {}
+    for (oid, method, tau), trials in by_object.items():  # objects in order, methods as asked
+        reference = by_object.get((oid, PAIRED_REFERENCE, tau))
+        if method != PAIRED_REFERENCE and reference is not None:
+            mine, theirs = pairs.setdefault((method, objects[oid]["kind"], tau), ([], []))
+            mine += trials
+            theirs += reference
     cells: dict[str, dict[str, dict[str, dict]]] = {}
-    methods = list(dict.fromkeys(m for _, m, _ in by_object if m != PAIRED_REFERENCE))  # as asked
-    for method in methods:
+    for method in dict.fromkeys(m for m, _, _ in pairs):
         for kind in KIND_ORDER:
             for tau in taus:
-                mine, theirs = [], []
-                for oid, obj in objects.items():
-                    if obj["kind"] == kind and (oid, method, tau) in by_object and (oid, PAIRED_REFERENCE, tau) \
-                            in by_object:
-                        mine += by_object[oid, method, tau]
-                        theirs += by_object[oid, PAIRED_REFERENCE, tau]
-                if mine:
-                    counts = paired_success(mine, theirs).as_dict()
+                if (method, kind, tau) in pairs:
+                    counts = paired_success(*pairs[method, kind, tau]).as_dict()
                     cells.setdefault(method, {}).setdefault(kind, {})[f"{tau:g}"] = counts
     return cells
 
