@@ -27,11 +27,13 @@ Variants of the recipe (``Variant``; each needs its own ``--out``, and a run on 
 ``--train-views``, ``--network-frame``, ``--pixel-features``, ``--seed`` (a second seed tells a change from noise),
 ``--mode photometric_only`` (the baseline trained on the same data, steps and views: its density is an
 occupancy, so the bench trains it and leaves its scoring to ``tactile-field evaluate --baseline``, which
-calibrates the occupancy level on training objects as for the shipped pair).
+calibrates the occupancy level on training objects as for the shipped pair), ``--init CHECKPOINT`` (start from
+a checkpoint instead of from scratch: the paper's order, a photometric-only run fine-tuned with the full loss;
+the checkpoint's architecture must be the one asked, since ``train()`` takes the model from it).
 
 Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
        [--steps 3000] [--network-frame object] [--pixel-features] [--seed 0] [--mode photometric_only]
-       [--out runs/learnability_scale]
+       [--init runs/.../model_150/model] [--out runs/learnability_scale]
 """
 
 from __future__ import annotations
@@ -50,12 +52,13 @@ from tqdm import tqdm
 from tactile_field_ros.evaluation import mean_over_taus, metrics_over_taus
 from tactile_field_ros.evaluation.part_levels import PartLevel, level_rank_correlation, touched_part_levels
 from tactile_field_ros.evaluation.report import EVAL_TAUS
-from tactile_field_ros.model.checkpoint import load_checkpoint
+from tactile_field_ros.model.checkpoint import load_checkpoint, read_checkpoint_meta
 from tactile_field_ros.model.config import NETWORK_FRAMES
 from tactile_field_ros.model.dataset import load_object, read_manifest
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.predict import SourceCamera, predict_field
 from tactile_field_ros.model.training import MODES, load_train_config, train
+from tactile_field_ros.validation import ValidationError
 from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParams, assemble
 
 REPO = Path(__file__).resolve().parents[1]
@@ -74,6 +77,7 @@ class Variant:
     the triplanes' frame (``config.NETWORK_FRAMES``). ``pixel_features``: the decoder also reads the source
     image per point (``model/pixel_features.py``). ``seed``: training's seed (init, order, samples).
     ``mode``: the training mode (``training.MODES``): ours' full loss, or the photometric-only baseline's.
+    ``init``: the checkpoint training starts from (None: from scratch).
     """
 
     views: list[int] | None = None
@@ -81,6 +85,7 @@ class Variant:
     pixel_features: bool = False
     seed: int = 0
     mode: str = "tactile"
+    init: str | None = None
 
     @property
     def scored_here(self) -> bool:
@@ -92,19 +97,34 @@ class Variant:
         views = "all views" if self.views is None else f"views {self.views}"
         pixels = ", pixel features" if self.pixel_features else ""
         loss = ", photometric loss only" if self.mode == "photometric_only" else ""
-        return f"{views}, {self.network_frame} frame{pixels}{loss}, seed {self.seed}"
+        start = "from scratch" if self.init is None else f"from {self.init}"
+        return f"{start}, {views}, {self.network_frame} frame{pixels}{loss}, seed {self.seed}"
+
+    def init_mismatch(self) -> str | None:
+        """Why ``init`` cannot start this variant (its architecture is another), or None.
+
+        ``train()`` builds the model from the checkpoint and ignores the recipe's model, so a frame or
+        pixel-feature choice that differs from the checkpoint's would be silently dropped.
+        """
+        if self.init is None:
+            return None
+        model = read_checkpoint_meta(self.init)["model"]
+        have = {"network_frame": model.get("network_frame", "source"),
+                "pixel_features": bool(model.get("pixel_features", False))}
+        differs = [f"{k} {v!r}, not {getattr(self, k)!r}" for k, v in have.items() if v != getattr(self, k)]
+        return f"--init {self.init}: its model has {', '.join(differs)}" if differs else None
 
     def trained_with(self, train_config: dict[str, Any]) -> dict[str, tuple[Any, Any]]:
         """Where a run's ``train_config.json`` differs from this variant: {key: (trained, asked)}."""
         model = train_config.get("model") or {}
         trained = {"views": train_config.get("views"), "network_frame": model.get("network_frame", "source"),
                    "pixel_features": bool(model.get("pixel_features", False)), "seed": train_config.get("seed", 0),
-                   "mode": train_config.get("mode", "tactile")}
+                   "mode": train_config.get("mode", "tactile"), "init": train_config.get("init")}
         return {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
 
 
 def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = None) -> dict[str, Any]:
-    """Ours from scratch with rung 1's best changes, ``steps`` optimizer steps (cosine over them)."""
+    """Ours with rung 1's best changes, ``steps`` optimizer steps (cosine over them), from ``variant.init``."""
     variant = variant or Variant()
     ours = load_train_config(CONFIGS / "tiny_tactile.yaml")
     scratch = load_train_config(CONFIGS / "tiny_photometric_only.yaml")
@@ -115,7 +135,8 @@ def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = N
     cfg.update(model={**(scratch.model if isinstance(scratch.model, dict) else {"preset": scratch.model}),
                       "triplane_upsample": 4, "network_frame": variant.network_frame,
                       "pixel_features": variant.pixel_features},
-               lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[], init=None)
+               lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[],
+               init=variant.init)
     cfg["loss"] = {**cfg["loss"], "taus": list(EVAL_TAUS)}
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
@@ -182,7 +203,7 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
         said = ", ".join(f"{key} {was!r}, not {asked!r}" for key, (was, asked) in differs.items())
         raise SystemExit(f"{run}: trained with {said}: use another --out")
     record.update(train_views=variant.views, network_frame=variant.network_frame,
-                  pixel_features=variant.pixel_features, seed=variant.seed)
+                  pixel_features=variant.pixel_features, seed=variant.seed, mode=variant.mode, init=variant.init)
     last = run / "checkpoints" / "last.json"
     done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
     if done < steps:
@@ -271,6 +292,9 @@ def main() -> None:
     ap.add_argument("--mode", choices=MODES, default="tactile",
                     help="ours' full loss, or the photometric-only baseline (trained, then scored by "
                          "tactile-field evaluate --baseline); use a fresh --out per choice")
+    ap.add_argument("--init", default=None, metavar="CHECKPOINT",
+                    help="start from this checkpoint (e.g. a --mode photometric_only run's model_N/model) "
+                         "instead of from scratch; use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
     ap.add_argument("--reference", nargs="*", default=[], metavar="CHECKPOINT",
                     help="also score these checkpoints (e.g. the shipped ones) on validation and test, once each")
@@ -282,8 +306,15 @@ def main() -> None:
     build = json.loads((args.samples / "build_params.json").read_text())
     params = SyntheticDatasetParams(**{**build, "calibration": build.get("calibration", "")})
     args.out.mkdir(parents=True, exist_ok=True)
-    variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed, args.mode)
-    print(f"rungs 2-3: tiny from scratch (rung 1's combined recipe), {args.steps} steps per size, "
+    variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed, args.mode,
+                      None if args.init is None else str(Path(args.init).resolve()))
+    try:
+        mismatch = variant.init_mismatch()
+    except ValidationError as exc:  # no checkpoint there, or a damaged one
+        raise SystemExit(f"--init: {exc}") from None
+    if mismatch:
+        raise SystemExit(mismatch)
+    print(f"rungs 2-3: tiny (rung 1's combined recipe), {args.steps} steps per size, "
           f"{variant.describe()}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}", flush=True)
     records = []
     for size in sorted(args.sizes):

@@ -109,6 +109,33 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     assert every.voxel_samples == rung1.voxel_samples and every.max_steps == 500 and every.batch_size == 1
 
 
+def test_scale_init_starts_from_a_checkpoint_of_the_architecture_asked(scale_bench, tmp_path):
+    from tactile_field_ros.model.checkpoint import save_checkpoint
+    from tactile_field_ros.model.network import TactileLRM
+    from tactile_field_ros.model.toy_data import MICRO_MODEL
+
+    variant = scale_bench.Variant
+    model = TactileLRM(get_config({**MICRO_MODEL, "network_frame": "object"}))
+    stem = str(save_checkpoint(tmp_path / "pre", model, train_state={"step": 5}).with_suffix(""))
+    scratch = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500,
+                                                   variant(network_frame="object")))
+    tuned = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500,
+                                                 variant(network_frame="object", init=stem)))
+    assert scratch.init is None and tuned.init == stem
+    assert [k for k in vars(scratch) if vars(scratch)[k] != vars(tuned)[k]] == ["init"]
+    assert variant(network_frame="object", init=stem).init_mismatch() is None
+    # train() takes the model from the checkpoint, so a frame or pixel choice it lacks would be dropped unsaid
+    said = variant(init=stem).init_mismatch()
+    assert said is not None and "network_frame 'object', not 'source'" in said
+    said = variant(network_frame="object", pixel_features=True, init=stem).init_mismatch()
+    assert said is not None and "pixel_features False, not True" in said
+    # a run on disk fine-tuned from elsewhere, or trained from scratch, is not the one asked
+    trained = json.loads(json.dumps(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500,
+                                                       variant(network_frame="object"))))
+    assert variant(network_frame="object", init=stem).trained_with(trained) == {"init": (None, stem)}
+    assert "from scratch" in variant().describe() and f"from {stem}" in variant(init=stem).describe()
+
+
 def test_scale_scores_keep_each_views_own_means(scale_bench, tmp_path):
     import torch
 
