@@ -30,6 +30,28 @@ def test_weighted_mse_by_hand():
     assert float(weighted_mse(pred[:3], target[:3], eps=0.01)) == pytest.approx(0.2 * rest, rel=1e-6)
 
 
+def test_untouched_weight_scales_only_the_objects_untouched_voxels():
+    # voxels: empty space (0), untouched object (the GT epsilon 0.01), touched (0.5, 0.8)
+    target = torch.tensor([0.0, 0.0, 0.01, 0.01, 0.5, 0.8])
+    pred = torch.tensor([0.1, 0.0, 0.6, 0.4, 0.5, 0.7])
+    paper = volumetric_loss(pred, target, LossWeights())
+    masked = volumetric_loss(pred, target, LossWeights(untouched_weight=0.0))
+    # at 0 the untouched voxels drop out of both terms: the same as leaving them out of the batch
+    keep = torch.tensor([True, True, False, False, True, True])
+    dropped = volumetric_loss(pred[keep], target[keep], LossWeights())
+    for key in ("wmse", "soft_iou", "volumetric"):
+        assert float(masked[key]) == pytest.approx(float(dropped[key]), rel=1e-6)
+    assert float(masked["wmse"]) < float(paper["wmse"])
+    # a fraction weighs them in proportion, on top of the sampler's importance weights
+    w = torch.tensor([2.0, 1.0, 3.0, 1.0, 1.0, 0.5])
+    half = volumetric_loss(pred, target, LossWeights(untouched_weight=0.5), weights=w)
+    by_hand = volumetric_loss(pred, target, LossWeights(), weights=w * torch.tensor([1, 1, 0.5, 0.5, 1, 1]))
+    assert float(half["volumetric"]) == pytest.approx(float(by_hand["volumetric"]), rel=1e-6)
+    for bad in (-0.1, 1.5, float("nan"), "0", True):
+        with pytest.raises(ValueError, match="untouched_weight must be a number in \\[0, 1\\]"):
+            LossWeights(untouched_weight=bad)
+
+
 def test_soft_iou_limits():
     gt = torch.zeros(2, 1000)
     gt[:, :300] = 0.8

@@ -98,6 +98,9 @@ def test_config_file_and_errors(toy_dir, tmp_path):
         load_train_config({"dataset": "x", "out_dir": "y", "epoch": 3})
     with pytest.raises(ValidationError, match="mode"):
         load_train_config({"dataset": "x", "out_dir": "y", "mode": "rgb"})
+    with pytest.raises(ValidationError, match=r"train config loss: untouched_weight must be a number in \[0, 1\], "
+                                              r"got 2"):
+        load_train_config({"dataset": "x", "out_dir": "y", "loss": {"untouched_weight": 2}})
     with pytest.raises(ValidationError, match="freeze"):
         train(base_cfg(toy_dir, tmp_path / "z", freeze=["decoderr"]))
     for shipped in (REPO / "tactile_field_ros/model/configs").glob("*.yaml"):

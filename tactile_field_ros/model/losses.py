@@ -9,6 +9,7 @@ sampling probabilities, so weighted sums estimate the full-grid sums of the pape
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -37,6 +38,17 @@ class LossWeights:
     beta: float = DEFAULT_BETA
     taus: tuple[float, ...] = DEFAULT_TAUS
     lpips_weight: float = 1.0
+    # Weight of the object's untouched voxels (0 < S <= eps) in both volumetric terms; 1 is the paper's.
+    # Eq. 5 gives them the epsilon level because no press reached them, which says nothing of what a press
+    # there would feel, and where the presses landed cannot be seen in the image: at 1 the best field under
+    # MSE is the part's level times its press coverage (the heavy parts' levels read 0.03-0.09 where
+    # touched truth has 0.6-0.7). Below 1 the field is taught the level a press would feel, on every surface.
+    untouched_weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        u = self.untouched_weight
+        if isinstance(u, bool) or not isinstance(u, int | float) or not (math.isfinite(u) and 0.0 <= u <= 1.0):
+            raise ValueError(f"untouched_weight must be a number in [0, 1], got {u!r}")
 
 
 def _weighted_mean(values: torch.Tensor, weights: torch.Tensor | None, mask: torch.Tensor) -> torch.Tensor:
@@ -113,9 +125,23 @@ def photometric_loss(pred_rgb: torch.Tensor, target_rgb: torch.Tensor, *, percep
     return loss
 
 
+def untouched_weighted(target: torch.Tensor, weights: torch.Tensor | None, eps: float,
+                       untouched_weight: float) -> torch.Tensor | None:
+    """``weights`` (ones when None) scaled by ``untouched_weight`` on the object's untouched voxels (0 < S <= eps)."""
+    if untouched_weight == 1.0:
+        return weights
+    base = torch.ones_like(target) if weights is None else weights
+    untouched = (target > 0) & (target <= eps)
+    return torch.where(untouched, base * untouched_weight, base)
+
+
 def volumetric_loss(pred: torch.Tensor, target: torch.Tensor, w: LossWeights,
                     weights: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
-    r"""L_v = lambda1 L_wMSE + lambda2 L_IoU (paper eq. 8); returns the terms and their sum ``volumetric``."""
+    r"""L_v = lambda1 L_wMSE + lambda2 L_IoU (paper eq. 8); returns the terms and their sum ``volumetric``.
+
+    The object's untouched voxels count ``w.untouched_weight`` times (see :class:`LossWeights`).
+    """
+    weights = untouched_weighted(target, weights, w.eps, w.untouched_weight)
     wmse = weighted_mse(pred, target, eps=w.eps, w1=w.w1, w2=w.w2, weights=weights)
     iou = soft_iou_loss(pred, target, taus=w.taus, beta=w.beta, weights=weights)
     return {"wmse": wmse, "soft_iou": iou, "volumetric": w.lambda1 * wmse + w.lambda2 * iou}

@@ -116,6 +116,10 @@ class TrainConfig:
         unknown = sorted(set(self.loss) - known)
         if unknown:
             raise ValidationError(f"train config loss: unknown keys {unknown}, known {sorted(known)}")
+        try:
+            self.loss_weights()
+        except (TypeError, ValueError) as exc:
+            raise ValidationError(f"train config loss: {exc}") from None
 
     def loss_weights(self) -> LossWeights:
         """The loss constants with this config's overrides."""
