@@ -75,7 +75,8 @@ if [ ! -f "$BASE/tiny_photometric_only.safetensors" ]; then
 fi
 if [ ! -f "$RUNS/tiny_tactile/tiny_tactile.safetensors" ]; then
   stamp "train tiny_tactile (from $BASE/tiny_photometric_only)"
-  tactile-field train "$CONFIGS/tiny_tactile.yaml" --out-dir "$RUNS/tiny_tactile" --no-progress > "$RUNS/tiny_tactile.log" 2>&1
+  tactile-field train "$CONFIGS/tiny_tactile.yaml" --out-dir "$RUNS/tiny_tactile" --init "$BASE/tiny_photometric_only" \
+      --no-progress > "$RUNS/tiny_tactile.log" 2>&1
 fi
 
 # 5. evaluation on the held-out objects

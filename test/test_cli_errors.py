@@ -109,6 +109,8 @@ INPUT_CASES: dict[str, Argv] = {
                                                            "--quiet", "--calibration", p],
     "evaluate --baseline": lambda p, o, rec, par: ["evaluate", str(o), "--out", str(o / "eval"), "--baseline", p,
                                                    "--quiet"],
+    "train --init": lambda p, o, rec, par: ["train", str(_train_config(o)), "--init", p, "--out-dir", str(o / "train"),
+                                            "--no-progress"],
     "synth-dataset --calibration": lambda p, o, rec, par: ["synth-dataset", "--out", str(o / "synthetic"), "--train",
                                                            "1", "--validation", "1", "--test", "0", "--calibration",
                                                            p, "--quiet"],

@@ -20,6 +20,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "loss, device, seed, ...). Example configs: tactile_field_ros/model/configs/.")
     p.add_argument("config", help="training config file (.yaml/.yml/.json)")
     p.add_argument("--out-dir", help="override out_dir of the config")
+    p.add_argument("--init", help="override init of the config: the checkpoint to start from (a run kept "
+                                  "outside the folder the config names, as scripts/train_tiny.sh's RUNS)")
     p.add_argument("--device", help="override device (cpu, cuda, cuda:N, auto)")
     p.add_argument("--epochs", type=int, help="override epochs")
     p.add_argument("--resume", action="store_true", help="resume from OUT_DIR/checkpoints/last if present")
@@ -35,7 +37,8 @@ def run(args: argparse.Namespace) -> int:
     from tactile_field_ros_nodes.jobs.outputs import check_output_dir
 
     cfg = load_train_config(args.config)
-    overrides = {k: v for k, v in (("out_dir", args.out_dir), ("device", args.device), ("epochs", args.epochs))
+    overrides = {k: v for k, v in (("out_dir", args.out_dir), ("init", args.init), ("device", args.device),
+                                              ("epochs", args.epochs))
                  if v is not None}
     if args.resume:
         overrides["resume"] = True

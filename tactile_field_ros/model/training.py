@@ -323,11 +323,11 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
     out_dir = Path(cfg.out_dir)
     ckpt_dir = out_dir / "checkpoints"
     is_main = rank == 0
+    model = _init_model(cfg)  # before anything is written: a bad init leaves no run folder behind
     if is_main:
         ckpt_dir.mkdir(parents=True, exist_ok=True)
         (out_dir / "train_config.json").write_text(json.dumps(asdict(cfg), indent=2, default=str))
 
-    model = _init_model(cfg)
     weights = cfg.loss_weights()
     resume_from: Path | None = None
     if cfg.resume:
