@@ -37,9 +37,8 @@ def run(args: argparse.Namespace) -> int:
     from tactile_field_ros_nodes.jobs.outputs import check_output_dir
 
     cfg = load_train_config(args.config)
-    overrides = {k: v for k, v in (("out_dir", args.out_dir), ("init", args.init), ("device", args.device),
-                                              ("epochs", args.epochs))
-                 if v is not None}
+    given = (("out_dir", args.out_dir), ("init", args.init), ("device", args.device), ("epochs", args.epochs))
+    overrides = {k: v for k, v in given if v is not None}
     if args.resume:
         overrides["resume"] = True
     if args.no_progress:

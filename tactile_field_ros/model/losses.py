@@ -41,8 +41,8 @@ class LossWeights:
     # Weight of the object's untouched voxels (0 < S <= eps) in both volumetric terms; 1 is the paper's.
     # Eq. 5 gives them the epsilon level because no press reached them, which says nothing of what a press
     # there would feel, and where the presses landed cannot be seen in the image: at 1 the best field under
-    # MSE is the part's level times its press coverage (the heavy parts' levels read 0.03-0.09 where
-    # touched truth has 0.6-0.7). Below 1 the field is taught the level a press would feel, on every surface.
+    # MSE is the part's level times its press coverage. Below 1 the field is taught the level a press would
+    # feel, on every surface (measured against 1 in weights/EVALUATION.md).
     untouched_weight: float = 1.0
 
     def __post_init__(self) -> None:
