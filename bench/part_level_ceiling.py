@@ -34,9 +34,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import spearmanr
 
-from tactile_field_ros.evaluation.part_levels import touched_part_levels
+from tactile_field_ros.evaluation.part_levels import PartLevel, level_rank_correlation, touched_part_levels
 from tactile_field_ros.model.dataset import load_object, read_manifest
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.synth.population import MemberRecipe, build_from_recipe
@@ -106,10 +105,8 @@ def predict_hidden(train: list[PartRow], rows: list[PartRow], neighbours: int) -
 
 
 def rho(true: np.ndarray, pred: np.ndarray) -> float:
-    """Spearman's rho, NaN with fewer than 3 parts or no spread in either."""
-    if true.size < 3 or np.ptp(true) == 0 or np.ptp(pred) == 0:
-        return float("nan")
-    return float(spearmanr(true, pred).statistic)
+    """Spearman's rho as ``bench/part_levels.py`` scores a network (NaN with fewer than 3 parts or no spread)."""
+    return level_rank_correlation([PartLevel(i, float(t), float(p), 0) for i, (t, p) in enumerate(zip(true, pred))])
 
 
 def main() -> None:
@@ -118,11 +115,16 @@ def main() -> None:
     ap.add_argument("datasets", type=Path, nargs="+", help="synth-dataset outputs (their dataset/ folders)")
     ap.add_argument("--neighbours", type=int, default=5, help="training parts averaged by the hidden-draw reader")
     args = ap.parse_args()
+    if args.neighbours < 1:
+        raise SystemExit(f"part_level_ceiling: --neighbours must be >= 1, got {args.neighbours}")
     rows = [r for d in args.datasets for r in part_rows(d)]
     train = [r for r in rows if r.split == "train"]
     if not train:
         raise SystemExit("part_level_ceiling: no training objects with part labels in the datasets given")
     kinds = kind_reader(train)
+    untrained = sorted({r.kind for r in rows} - set(kinds))
+    if untrained:
+        raise SystemExit(f"part_level_ceiling: no training parts of kind {', '.join(untrained)} to read them by")
     print(f"{len(train)} training parts from {len({r.object_id for r in train})} objects")
     print(f"{'split':<11} {'parts':>5}  {'reader':<20} {'all':>6}  " + "  ".join(f"{k:>6}" for k in sorted(kinds)))
     for split in HELD_OUT:

@@ -58,10 +58,10 @@ def painted_samples(root: Path) -> Any:
         labels = labels_of(entry, arrays, field)
         meta = dict(entry.get("metadata", {}))
         if entry["split"] == "train":
-            touched = float((field > CONTACT_EPS).sum())
+            touched = int((field > CONTACT_EPS).sum())
             field = part_oracle(field, labels)
             meta["target"] = "part-painted (bench/part_painted_dataset.py)"
-            print(f"{entry['id']}: touched voxels {touched:.0f} -> {int((field > CONTACT_EPS).sum())}", flush=True)
+            print(f"{entry['id']}: touched voxels {touched} -> {int((field > CONTACT_EPS).sum())}", flush=True)
         yield ObjectSample(entry["id"], entry["kind"], entry["split"], arrays["images"], arrays["c2w"],
                            arrays["intrinsics"], field, meta, labels)
 
@@ -75,8 +75,11 @@ def main() -> None:
     if args.out.exists():
         raise SystemExit(f"part_painted_dataset: {args.out} exists; give a new folder")
     dtype = read_manifest(args.dataset).get("field_dtype", "float16")
-    write_dataset(args.out, painted_samples(args.dataset), field_dtype=dtype,
+    # written under a temporary name: an object that cannot be painted leaves no half dataset at OUT
+    partial = args.out.with_name(args.out.name + ".partial")
+    write_dataset(partial, painted_samples(args.dataset), field_dtype=dtype,
                   extra={"derived_from": str(args.dataset), "train_target": "part-painted"})
+    partial.rename(args.out)
     print(f"wrote {args.out / 'manifest.json'}")
 
 
