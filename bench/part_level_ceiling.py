@@ -26,6 +26,8 @@ the validation and test parts, as ``bench/part_levels.py`` scores a network:
   silhouette (its share of it and its height in it: a cap is small and on top), a crude stand-in for the
   role that a shape shows; ``appearance+place, any`` again without the kind. These are what such readers
   reach from this many training parts; ``--train-objects`` draws the curve over fewer of them.
+  ``appearance+place, read`` (with ``--read-kinds``) pools by the kind an image classifier read from the
+  object's views (``bench/kind_from_image.py``) instead of the true one: a reader of the pixels alone.
 
 No reader sees press locations, so none is a strict bound on a network, which can also read a part's
 shape; ``material`` is the ceiling of a network that identifies materials and kinds without error and
@@ -41,6 +43,7 @@ Usage: python bench/part_level_ceiling.py DATASET [DATASET ...] [--neighbours 5]
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from collections import defaultdict
 from collections.abc import Iterator
@@ -207,14 +210,15 @@ def predict_hidden(train: list[PartRow], rows: list[PartRow], neighbours: int) -
 
 
 def predict_appearance(train: list[PartRow], rows: list[PartRow], neighbours: int, same_kind: bool,
-                       with_place: bool = False) -> np.ndarray:
+                       with_place: bool = False, kind_read: dict[str, str] | None = None) -> np.ndarray:
     """Mean level of the ``neighbours`` nearest seen training parts by colour statistics.
 
     ``same_kind``: only parts of the part's own kind are neighbours (the reader is told the kind, as the
     other readers are); otherwise the colours alone decide, as they must for a network. ``with_place`` also
     compares where the parts sit in their silhouettes (size and height), a stand-in for the role a shape
-    shows. Each statistic is scaled by its spread over the training parts. A part no view shows gets its
-    kind's mean (``same_kind``) or the training mean.
+    shows. ``kind_read`` (object id -> kind) replaces a held-out part's true kind by the kind a classifier
+    read from its object's views. Each statistic is scaled by its spread over the training parts. A part no
+    view shows gets its kind's mean (``same_kind``) or the training mean.
     """
     def features(r: PartRow) -> np.ndarray:
         return np.asarray(r.appearance + (r.place if with_place else ()))  # type: ignore[operator]
@@ -226,9 +230,10 @@ def predict_appearance(train: list[PartRow], rows: list[PartRow], neighbours: in
     scale = feats.std(axis=0) + 1e-6
     out = []
     for r in rows:
-        pool = [i for i, t in enumerate(seen) if t.kind == r.kind or not same_kind]
+        kind = kind_read[r.object_id] if kind_read is not None else r.kind
+        pool = [i for i, t in enumerate(seen) if t.kind == kind or not same_kind]
         if r.appearance is None or not pool:
-            out.append(kinds[r.kind] if same_kind else overall)
+            out.append(kinds[kind] if same_kind else overall)
             continue
         d = np.linalg.norm((feats[pool] - features(r)) / scale, axis=1)
         out.append(float(np.mean([seen[pool[i]].level for i in np.argsort(d)[:neighbours]])))
@@ -240,15 +245,22 @@ def rho(true: np.ndarray, pred: np.ndarray) -> float:
     return level_rank_correlation([PartLevel(i, float(t), float(p), 0) for i, (t, p) in enumerate(zip(true, pred))])
 
 
-def reader_predictions(train: list[PartRow], held: list[PartRow], neighbours: int) -> dict[str, np.ndarray]:
-    """Each reader's predicted level of every held-out part, fitted on ``train``."""
+def reader_predictions(train: list[PartRow], held: list[PartRow], neighbours: int,
+                       kind_read: dict[str, str] | None = None) -> dict[str, np.ndarray]:
+    """Each reader's predicted level of every held-out part, fitted on ``train``.
+
+    With ``kind_read`` (object id -> kind read from the images) also ``appearance+place, read kind``.
+    """
     kinds = kind_reader(train)
+    read = ({"appearance+place, read": predict_appearance(train, held, neighbours, same_kind=True, with_place=True,
+                                                          kind_read=kind_read)} if kind_read is not None else {})
     return {"kind": np.array([kinds[r.kind] for r in held]), "material": predict_material(train, held),
             "material+stiffness": predict_hidden(train, held, neighbours),
             "appearance": predict_appearance(train, held, neighbours, same_kind=True),
             "appearance, any kind": predict_appearance(train, held, neighbours, same_kind=False),
             "appearance+place": predict_appearance(train, held, neighbours, same_kind=True, with_place=True),
-            "appearance+place, any": predict_appearance(train, held, neighbours, same_kind=False, with_place=True)}
+            "appearance+place, any": predict_appearance(train, held, neighbours, same_kind=False, with_place=True),
+            **read}
 
 
 def held_out_splits(rows: list[PartRow]) -> Iterator[tuple[str, list[PartRow], np.ndarray]]:
@@ -259,14 +271,15 @@ def held_out_splits(rows: list[PartRow]) -> Iterator[tuple[str, list[PartRow], n
             yield split, held, np.array([r.level for r in held])
 
 
-def print_scores(train: list[PartRow], rows: list[PartRow], neighbours: int) -> None:
+def print_scores(train: list[PartRow], rows: list[PartRow], neighbours: int,
+                 kind_read: dict[str, str] | None = None) -> None:
     """Every reader's Spearman on each held-out split, overall and by kind."""
     kinds = kind_reader(train)
     print(f"{len(train)} training parts from {len({r.object_id for r in train})} objects, "
           f"{sum(r.appearance is not None for r in train)} of them seen")
     print(f"{'split':<11} {'parts':>5}  {'reader':<22} {'all':>6}  " + "  ".join(f"{k:>6}" for k in sorted(kinds)))
     for split, held, true in held_out_splits(rows):
-        for name, pred in reader_predictions(train, held, neighbours).items():
+        for name, pred in reader_predictions(train, held, neighbours, kind_read).items():
             by_kind = []
             for k in sorted(kinds):
                 m = np.array([r.kind == k for r in held])
@@ -363,6 +376,9 @@ def main() -> None:
     ap.add_argument("--draws", type=int, default=5, help="random subsets per size of --train-objects")
     ap.add_argument("--seed", type=int, default=0, help="seed of the subsets' draws")
     ap.add_argument("--plot", type=Path, default=None, help="write the curve as a PNG here")
+    ap.add_argument("--read-kinds", type=Path, default=None,
+                    help="held-out objects' kinds as an image classifier read them (bench/kind_from_image.py "
+                         "--kinds-out): adds the reader 'appearance+place, read' to the full table")
     args = ap.parse_args()
     if args.neighbours < 1:
         raise SystemExit(f"part_level_ceiling: --neighbours must be >= 1, got {args.neighbours}")
@@ -376,7 +392,16 @@ def main() -> None:
     untrained = sorted({r.kind for r in rows} - set(kind_reader(train)))
     if untrained:
         raise SystemExit(f"part_level_ceiling: no training parts of kind {', '.join(untrained)} to read them by")
-    print_scores(train, rows, args.neighbours)
+    kind_read = None
+    if args.read_kinds is not None:
+        kind_read = json.loads(args.read_kinds.read_text())["kinds"]
+        unread = sorted({r.object_id for r in rows if r.split in HELD_OUT} - set(kind_read))
+        if unread:
+            raise SystemExit(f"part_level_ceiling: {args.read_kinds} has no kind for {len(unread)} held-out "
+                             f"objects ({', '.join(unread[:3])}...)")
+        wrong = sum(kind_read[o] != k for o, k in {(r.object_id, r.kind) for r in rows if r.split in HELD_OUT})
+        print(f"kinds read from the images: {wrong} of {len(kind_read)} held-out objects wrong")
+    print_scores(train, rows, args.neighbours, kind_read)
     if args.train_objects:
         total = len({r.object_id for r in train})
         sizes = sorted({min(n, total) for n in args.train_objects})
