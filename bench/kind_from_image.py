@@ -84,10 +84,7 @@ def read_kinds(model: KindClassifier, data: dict[str, tuple[np.ndarray, np.ndarr
             continue
         images, _, objects = data[split]
         for o in np.unique(objects):
-            mine = images[objects == o]
-            if any(not 0 <= v < len(mine) for v in views):
-                raise SystemExit(f"kind_from_image: --kind-views {views}: {ids[o]} has {len(mine)} views")
-            x = torch.from_numpy(mine[views]).to(device).float() / 255.0
+            x = torch.from_numpy(images[objects == o][views]).to(device).float() / 255.0
             out[ids[o]] = KINDS[int(F.softmax(model(x), dim=1).mean(dim=0).argmax())]
     return out
 
@@ -132,6 +129,11 @@ def main() -> None:
     data, ids = load_views(args.datasets)
     if "train" not in data:
         raise SystemExit("kind_from_image: no training objects in the datasets given")
+    if args.kinds_out is not None:  # refused before training, not after it
+        fewest = min((int(np.unique(data[s][2], return_counts=True)[1].min()) for s in HELD_OUT if s in data),
+                     default=0)
+        if any(not 0 <= v < fewest for v in args.kind_views):
+            raise SystemExit(f"kind_from_image: --kind-views {args.kind_views}: a held-out object has {fewest} views")
     images, kinds, _ = data["train"]
     print(f"{len(images)} training views; held out: "
           + ", ".join(f"{s} {len(np.unique(data[s][2]))} objects" for s in HELD_OUT if s in data))
@@ -161,7 +163,6 @@ def main() -> None:
                                               "epochs": args.epochs, "views": args.kind_views,
                                               "kinds": kinds_read}, indent=2))
         print(f"wrote {args.kinds_out}")
-
 
 
 if __name__ == "__main__":

@@ -249,7 +249,7 @@ def reader_predictions(train: list[PartRow], held: list[PartRow], neighbours: in
                        kind_read: dict[str, str] | None = None) -> dict[str, np.ndarray]:
     """Each reader's predicted level of every held-out part, fitted on ``train``.
 
-    With ``kind_read`` (object id -> kind read from the images) also ``appearance+place, read kind``.
+    With ``kind_read`` (object id -> kind read from the images) also ``appearance+place, read``.
     """
     kinds = kind_reader(train)
     read = ({"appearance+place, read": predict_appearance(train, held, neighbours, same_kind=True, with_place=True,
@@ -394,7 +394,14 @@ def main() -> None:
         raise SystemExit(f"part_level_ceiling: no training parts of kind {', '.join(untrained)} to read them by")
     kind_read = None
     if args.read_kinds is not None:
-        kind_read = json.loads(args.read_kinds.read_text())["kinds"]
+        try:
+            kind_read = json.loads(args.read_kinds.read_text())["kinds"]
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise SystemExit(f"part_level_ceiling: --read-kinds {args.read_kinds}: not a kind_from_image.py "
+                             f"--kinds-out file ({type(exc).__name__}: {exc})") from None
+        if not isinstance(kind_read, dict) or not set(kind_read.values()) <= set(kind_reader(train)):
+            raise SystemExit(f"part_level_ceiling: --read-kinds {args.read_kinds}: kinds must be an object of "
+                             f"object id -> one of {sorted(kind_reader(train))}")
         unread = sorted({r.object_id for r in rows if r.split in HELD_OUT} - set(kind_read))
         if unread:
             raise SystemExit(f"part_level_ceiling: {args.read_kinds} has no kind for {len(unread)} held-out "
