@@ -31,7 +31,14 @@ import torch
 import torch.nn.functional as F
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from part_level_ceiling import HELD_OUT, part_maps, population_seed, rebuild_object, rho  # noqa: E402
+from part_level_ceiling import (  # noqa: E402  (a sibling bench script, not a package)
+    HELD_OUT,
+    NeighbourTable,
+    part_maps,
+    population_object,
+    population_seed,
+    rho,
+)
 
 from tactile_field_ros.evaluation.part_levels import touched_part_levels  # noqa: E402
 from tactile_field_ros.model.checkpoint import checkpoint_stem, load_checkpoint  # noqa: E402
@@ -78,7 +85,7 @@ def probe_dataset(model: torch.nn.Module, root: Path, views: list[int]) -> tuple
     seed = population_seed(root)
     parts, objects = [], []
     for entry in read_manifest(root)["objects"]:
-        obj = rebuild_object(entry)
+        obj = population_object(entry)
         if obj is None:
             continue
         arrays = load_object(root, entry)
@@ -94,20 +101,20 @@ def probe_dataset(model: torch.nn.Module, root: Path, views: list[int]) -> tuple
 
 
 def nearest_levels(train: list[ProbedPart], held: list[ProbedPart], neighbours: int, same_kind: bool) -> np.ndarray:
-    """Each held-out part's level read as its nearest seen training parts' mean (the training mean if unseen)."""
+    """Each held-out part's level read as its nearest seen training parts' mean.
+
+    A part no view shows gets its kind's training mean (``same_kind``) or the training mean, as
+    ``part_level_ceiling.py``'s readers do.
+    """
     seen = [t for t in train if t.feature is not None]
-    feats = np.stack([t.feature for t in seen])
-    mu, sd = feats.mean(axis=0), feats.std(axis=0) + 1e-6
-    z = (feats - mu) / sd
+    table = NeighbourTable(np.stack([t.feature for t in seen]), np.array([t.level for t in seen]),
+                           [t.kind for t in seen], neighbours)
     overall = float(np.mean([t.level for t in train]))
+    kind_mean = {k: float(np.mean([t.level for t in train if t.kind == k])) for k in {t.kind for t in train}}
     out = []
     for r in held:
-        pool = np.array([i for i, t in enumerate(seen) if t.kind == r.kind or not same_kind])
-        if r.feature is None or len(pool) == 0:
-            out.append(overall)
-            continue
-        d = np.linalg.norm(z[pool] - (r.feature - mu) / sd, axis=1)
-        out.append(float(np.mean([seen[pool[i]].level for i in np.argsort(d)[:neighbours]])))
+        level = table.level(r.feature, r.kind if same_kind else None) if r.feature is not None else None
+        out.append(level if level is not None else kind_mean.get(r.kind, overall) if same_kind else overall)
     return np.array(out)
 
 

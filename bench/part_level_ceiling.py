@@ -61,7 +61,7 @@ from tactile_field_ros.model.dataset import load_object, read_manifest  # noqa: 
 from tactile_field_ros.model.losses import CONTACT_EPS  # noqa: E402
 from tactile_field_ros.synth.camera_sweep import evaluation_views  # noqa: E402
 from tactile_field_ros.synth.objects import SynthObject  # noqa: E402
-from tactile_field_ros.synth.population import MemberRecipe, build_from_recipe  # noqa: E402
+from tactile_field_ros.synth.rebuild import object_from_metadata  # noqa: E402
 from tactile_field_ros.synth.render import d435_intrinsics, render_view  # noqa: E402
 
 HELD_OUT = ("validation", "test")
@@ -84,13 +84,12 @@ class PartRow:
     place: tuple[float, float] | None  # log share of the silhouette, height in it (part_pixels); None: not seen
 
 
-def rebuild_object(entry: dict) -> SynthObject | None:
-    """The synthetic object a dataset entry was built from; None for a captured or hand-made object."""
+def population_object(entry: dict) -> SynthObject | None:
+    """The population object a dataset entry was built from; None for a captured or hand-made object."""
     meta = entry.get("metadata", {})
     if not entry.get("part_labels") or "recipe" not in meta:
         return None
-    return build_from_recipe(MemberRecipe(str(meta["split"]), str(meta["kind"]), str(meta["recipe"]),
-                                          str(meta["design"]), int(meta["seed"])))
+    return object_from_metadata(meta)
 
 
 def population_seed(root: Path) -> int:
@@ -164,7 +163,7 @@ def part_rows(root: Path, views: list[int]) -> list[PartRow]:
     rows = []
     seed = population_seed(root)
     for entry in read_manifest(root)["objects"]:
-        obj = rebuild_object(entry)
+        obj = population_object(entry)
         if obj is None:
             continue  # a captured or hand-made object: no population recipe to rebuild its materials from
         arrays = load_object(root, entry)
@@ -209,6 +208,27 @@ def predict_hidden(train: list[PartRow], rows: list[PartRow], neighbours: int) -
     return np.array(out)
 
 
+class NeighbourTable:
+    """Training parts' features and levels: a held-out part's level as the mean of its nearest ones.
+
+    Each feature is scaled by its spread over the training parts, so colours, shares and token channels
+    count alike. ``kind`` restricts the neighbours to parts of that kind (a reader told the kind).
+    """
+
+    def __init__(self, features: np.ndarray, levels: np.ndarray, kinds: list[str], neighbours: int) -> None:
+        self.scale = features.std(axis=0) + 1e-6
+        self.z = features / self.scale
+        self.levels, self.kinds, self.neighbours = levels, np.asarray(kinds), neighbours
+
+    def level(self, feature: np.ndarray, kind: str | None) -> float | None:
+        """Mean level of the nearest training parts (of ``kind`` when given); None when there are none."""
+        pool = np.flatnonzero(self.kinds == kind) if kind is not None else np.arange(len(self.levels))
+        if len(pool) == 0:
+            return None
+        d = np.linalg.norm(self.z[pool] - feature / self.scale, axis=1)
+        return float(self.levels[pool[np.argsort(d)[:self.neighbours]]].mean())
+
+
 def predict_appearance(train: list[PartRow], rows: list[PartRow], neighbours: int, same_kind: bool,
                        with_place: bool = False, kind_read: dict[str, str] | None = None) -> np.ndarray:
     """Mean level of the ``neighbours`` nearest seen training parts by colour statistics.
@@ -217,26 +237,22 @@ def predict_appearance(train: list[PartRow], rows: list[PartRow], neighbours: in
     other readers are); otherwise the colours alone decide, as they must for a network. ``with_place`` also
     compares where the parts sit in their silhouettes (size and height), a stand-in for the role a shape
     shows. ``kind_read`` (object id -> kind) replaces a held-out part's true kind by the kind a classifier
-    read from its object's views. Each statistic is scaled by its spread over the training parts. A part no
-    view shows gets its kind's mean (``same_kind``) or the training mean.
+    read from its object's views. A part no view shows gets its kind's mean (``same_kind``) or the training
+    mean.
     """
     def features(r: PartRow) -> np.ndarray:
         return np.asarray(r.appearance + (r.place if with_place else ()))  # type: ignore[operator]
 
+    seen = [t for t in train if t.appearance is not None]
+    table = NeighbourTable(np.array([features(t) for t in seen]), np.array([t.level for t in seen]),
+                           [t.kind for t in seen], neighbours)
     kinds = kind_reader(train)
     overall = float(np.mean([t.level for t in train]))
-    seen = [t for t in train if t.appearance is not None]
-    feats = np.array([features(t) for t in seen])
-    scale = feats.std(axis=0) + 1e-6
     out = []
     for r in rows:
         kind = kind_read[r.object_id] if kind_read is not None else r.kind
-        pool = [i for i, t in enumerate(seen) if t.kind == kind or not same_kind]
-        if r.appearance is None or not pool:
-            out.append(kinds[kind] if same_kind else overall)
-            continue
-        d = np.linalg.norm((feats[pool] - features(r)) / scale, axis=1)
-        out.append(float(np.mean([seen[pool[i]].level for i in np.argsort(d)[:neighbours]])))
+        level = table.level(features(r), kind if same_kind else None) if r.appearance is not None else None
+        out.append(level if level is not None else kinds[kind] if same_kind else overall)
     return np.array(out)
 
 

@@ -33,8 +33,8 @@ from press_coverage import part_oracle  # noqa: E402  (a sibling bench script, n
 from tactile_field_ros.fusion.grid import UnitCubeTransform  # noqa: E402
 from tactile_field_ros.model.dataset import ObjectSample, load_object, read_manifest, write_dataset  # noqa: E402
 from tactile_field_ros.model.losses import CONTACT_EPS  # noqa: E402
+from tactile_field_ros.synth.rebuild import object_from_metadata  # noqa: E402
 from tactile_field_ros.types import ValidationError  # noqa: E402
-from tactile_field_ros_nodes.jobs.evaluate import synthetic_object  # noqa: E402
 from tactile_field_ros_nodes.jobs.synthetic_dataset import part_label_grid  # noqa: E402
 
 
@@ -43,9 +43,12 @@ def labels_of(entry: dict[str, Any], arrays: dict[str, np.ndarray], field: np.nd
     if "part_labels" in arrays:
         return arrays["part_labels"]
     meta = entry.get("metadata", {})
-    obj = synthetic_object(meta)
-    if obj is None:
-        raise ValidationError(f"{entry['id']}: no part labels and no synthetic object named in its metadata")
+    if "unit_cube_center_m" not in meta or "unit_cube_scale_per_m" not in meta:
+        raise ValidationError(f"{entry['id']}: no part labels and no unit cube in its metadata to label them in")
+    try:
+        obj = object_from_metadata(meta)
+    except ValidationError as exc:
+        raise ValidationError(f"{entry['id']}: no part labels and no synthetic object to label it by ({exc})") from None
     transform = UnitCubeTransform(np.asarray(meta["unit_cube_center_m"], float), float(meta["unit_cube_scale_per_m"]))
     return part_label_grid(obj, transform, field)
 
