@@ -15,7 +15,12 @@ Variants test what might cap the fit, each one change against ``base`` (the ship
 ``planes64`` (64^2 triplanes from the same 16^2 tokens: ``triplane_upsample: 4``), ``iou_taus_to_0.9`` (the
 soft IoU over ``EVAL_TAUS`` instead of thresholds that stop at 0.65), ``voxels_x4`` (4x the voxel samples
 per step), ``combined`` (all three), ``combined_32`` (the last two on 32^2 planes: does combined need the 64^2
-ones?) and ``steps_x2`` (twice the budget: is it the optimization that is short?).
+ones?) and ``steps_x2`` (twice the budget: is it the optimization that is short?). Four more build on
+``combined``: ``object_frame`` (triplanes in the object frame, ``network_frame: object``, so the evaluation
+grid is the network grid and nothing is resampled), ``combined_wmse_x4`` (the wMSE weighted 4x: is the
+touched level short because the soft IoU outweighs the term that sets it?), ``object_frame_wmse_x4`` (both)
+and ``object_frame_decoder64`` (the object frame with a decoder twice as wide). ``--seed`` reruns any of
+them with another training seed (into another ``--out``).
 
 Everything is built with the package's own commands and cached under ``data/learnability/`` (idempotent: a
 stage whose output exists is skipped); training goes through ``train()`` and resumes from its last checkpoint,
@@ -118,9 +123,15 @@ def variants(base: dict[str, Any]) -> dict[str, dict[str, Any]]:
     planes64 = {"model": {**base["model"], "triplane_upsample": 4}}
     taus = {"loss": {**base["loss"], "taus": list(EVAL_TAUS)}}
     voxels = {"voxel_samples": 4 * int(base["voxel_samples"])}
+    combined = {**planes64, **taus, **voxels}
+    object_frame = {**combined, "model": {**combined["model"], "network_frame": "object"}}
+    wmse_x4 = {"loss": {**combined["loss"], "lambda1": 4 * float(base["loss"]["lambda1"])}}
     return {"base": {}, "planes64": planes64, "iou_taus_to_0.9": taus, "voxels_x4": voxels,
-            "combined": {**planes64, **taus, **voxels}, "combined_32": {**taus, **voxels},
-            "steps_x2": {"epochs": 2 * int(base["epochs"])}}
+            "combined": combined, "combined_32": {**taus, **voxels},
+            "steps_x2": {"epochs": 2 * int(base["epochs"])},
+            "combined_wmse_x4": {**combined, **wmse_x4},
+            "object_frame": object_frame, "object_frame_wmse_x4": {**object_frame, **wmse_x4},
+            "object_frame_decoder64": {**object_frame, "model": {**object_frame["model"], "decoder_hidden": 64}}}
 
 
 def region_masks(gt: np.ndarray) -> dict[str, np.ndarray]:
@@ -261,6 +272,8 @@ def main() -> None:
     ap.add_argument("--variants", nargs="+", default=None, help="variants to run (default: all, in order)")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability")
     ap.add_argument("--data", type=Path, default=REPO / "data/learnability")
+    ap.add_argument("--seed", type=int, default=None,
+                    help="training seed of every variant (default: the shipped config's); use a separate --out")
     ap.add_argument("--time-steps", type=int, default=0,
                     help="also time N steps of every variant back to back (step cost against base, same load)")
     args = ap.parse_args()
@@ -270,13 +283,16 @@ def main() -> None:
     entry = read_manifest(dataset)["objects"][0]
     arrays = load_object(dataset, entry)
     base = base_config(dataset, args.out / "base", args.steps, args.every)
+    if args.seed is not None:
+        base["seed"] = args.seed
     table = variants(base)
     chosen = args.variants or list(table)
     unknown = sorted(set(chosen) - set(table))
     if unknown:
         raise SystemExit(f"--variants: unknown {unknown}, known {sorted(table)}")
-    print(f"rung 1: {entry['id']} view {SOURCE_VIEW}, tiny from scratch, full loss, one sample a step, "
-          f"{args.steps} steps (the probe's 10 min of 2 unloaded cores: {PROBE_STEPS}); one torch thread", flush=True)
+    print(f"rung 1: {entry['id']} view {SOURCE_VIEW}, tiny from scratch, full loss, seed {base['seed']}, one sample "
+          f"a step, {args.steps} steps (the probe's 10 min of 2 unloaded cores: {PROBE_STEPS}); one torch thread",
+          flush=True)
     records = {}
     for name in chosen:
         cfg = {**base, **table[name], "out_dir": str(args.out / name)}

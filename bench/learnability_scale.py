@@ -77,7 +77,8 @@ class Variant:
     the triplanes' frame (``config.NETWORK_FRAMES``). ``pixel_features``: the decoder also reads the source
     image per point (``model/pixel_features.py``). ``seed``: training's seed (init, order, samples).
     ``mode``: the training mode (``training.MODES``): ours' full loss, or the photometric-only baseline's.
-    ``init``: the checkpoint training starts from (None: from scratch).
+    ``init``: the checkpoint training starts from (None: from scratch). ``wmse_weight``: the volumetric loss's
+    wMSE weight lambda1 (None: the shipped recipe's); rung 1 fits the touched level only with it raised.
     """
 
     views: list[int] | None = None
@@ -86,6 +87,7 @@ class Variant:
     seed: int = 0
     mode: str = "tactile"
     init: str | None = None
+    wmse_weight: float | None = None
 
     @property
     def scored_here(self) -> bool:
@@ -98,7 +100,8 @@ class Variant:
         pixels = ", pixel features" if self.pixel_features else ""
         loss = ", photometric loss only" if self.mode == "photometric_only" else ""
         start = "from scratch" if self.init is None else f"from {self.init}"
-        return f"{start}, {views}, {self.network_frame} frame{pixels}{loss}, seed {self.seed}"
+        wmse = "" if self.wmse_weight is None else f", wMSE weight {self.wmse_weight:g}"
+        return f"{start}, {views}, {self.network_frame} frame{pixels}{loss}{wmse}, seed {self.seed}"
 
     def init_mismatch(self) -> str | None:
         """Why ``init`` cannot start this variant (its architecture is another), or None.
@@ -120,7 +123,11 @@ class Variant:
         trained = {"views": train_config.get("views"), "network_frame": model.get("network_frame", "source"),
                    "pixel_features": bool(model.get("pixel_features", False)), "seed": train_config.get("seed", 0),
                    "mode": train_config.get("mode", "tactile"), "init": train_config.get("init")}
-        return {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
+        differs = {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
+        lambda1 = (train_config.get("loss") or {}).get("lambda1")
+        if self.wmse_weight is not None and lambda1 != self.wmse_weight:
+            differs["wmse_weight"] = (lambda1, self.wmse_weight)
+        return differs
 
 
 def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = None) -> dict[str, Any]:
@@ -138,6 +145,8 @@ def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = N
                lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[],
                init=variant.init)
     cfg["loss"] = {**cfg["loss"], "taus": list(EVAL_TAUS)}
+    if variant.wmse_weight is not None:
+        cfg["loss"]["lambda1"] = variant.wmse_weight
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
@@ -295,6 +304,8 @@ def main() -> None:
     ap.add_argument("--init", default=None, metavar="CHECKPOINT",
                     help="start from this checkpoint (e.g. a --mode photometric_only run's model_N/model) "
                          "instead of from scratch; use a fresh --out per choice")
+    ap.add_argument("--wmse-weight", type=float, default=None, metavar="LAMBDA1",
+                    help="the wMSE weight lambda1 (default: the shipped recipe's); use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
     ap.add_argument("--reference", nargs="*", default=[], metavar="CHECKPOINT",
                     help="also score these checkpoints (e.g. the shipped ones) on validation and test, once each")
@@ -303,11 +314,16 @@ def main() -> None:
         raise SystemExit("--steps and --sizes must be positive")
     if args.train_views is not None and min(args.train_views) < 0:
         raise SystemExit("--train-views must be view indices >= 0")
+    if not (args.samples / "build_params.json").is_file():
+        raise SystemExit(f"--samples {args.samples}: no build_params.json there (give the folder "
+                         "tactile-field synth-dataset --out wrote, which holds samples/)")
     build = json.loads((args.samples / "build_params.json").read_text())
     params = SyntheticDatasetParams(**{**build, "calibration": build.get("calibration", "")})
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.wmse_weight is not None and not (np.isfinite(args.wmse_weight) and args.wmse_weight > 0):
+        raise SystemExit(f"--wmse-weight must be a positive number, got {args.wmse_weight}")
     variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed, args.mode,
-                      None if args.init is None else str(Path(args.init).resolve()))
+                      None if args.init is None else str(Path(args.init).resolve()), args.wmse_weight)
     try:
         mismatch = variant.init_mismatch()
     except ValidationError as exc:  # no checkpoint there, or a damaged one

@@ -61,6 +61,17 @@ def test_every_variant_is_a_valid_config_with_its_one_change(bench, tmp_path):
         other = vars(configs[name])
         assert [k for k in vars(ref) if vars(ref)[k] != other[k]] == [key]
     assert configs["steps_x2"].epochs == 600
+    # the object-frame rows each make one change on combined (object_frame: the frame, then one more each)
+    obj = configs["object_frame"]
+    assert get_config(obj.model).network_frame == "object" and get_config(combined.model).network_frame == "source"
+    assert [k for k in vars(combined) if vars(combined)[k] != vars(obj)[k]] == ["model"]
+    assert configs["combined_wmse_x4"].loss_weights().lambda1 == 4 * ref.loss_weights().lambda1
+    assert configs["object_frame_wmse_x4"].loss_weights().lambda1 == 4 * ref.loss_weights().lambda1
+    assert get_config(configs["object_frame_decoder64"].model).decoder_hidden == 64
+    one_more = {"object_frame_wmse_x4": "loss", "object_frame_decoder64": "model"}
+    for name, key in one_more.items():
+        assert [k for k in vars(obj) if vars(obj)[k] != vars(configs[name])[k]] == [key]
+    assert [k for k in vars(combined) if vars(combined)[k] != vars(configs["combined_wmse_x4"])[k]] == ["loss"]
 
 
 def test_regions_partition_the_grid(bench):
@@ -102,6 +113,11 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     assert variant(seed=3).trained_with(trained) == {}
     assert variant(seed=3, pixel_features=True).trained_with(trained) == {"pixel_features": (False, True)}
     assert variant(seed=3, mode="photometric_only").trained_with(trained) == {"mode": ("tactile", "photometric_only")}
+    weighted = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(wmse_weight=2.0)))
+    assert [k for k in vars(every) if vars(every)[k] != vars(weighted)[k]] == ["loss"]
+    assert weighted.loss_weights().lambda1 == 2.0 and every.loss_weights().lambda1 != 2.0
+    assert variant(seed=3, wmse_weight=2.0).trained_with(trained) == {
+        "wmse_weight": (every.loss_weights().lambda1, 2.0)}
     combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
     rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
                                **combined})
