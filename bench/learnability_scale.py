@@ -181,6 +181,8 @@ def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: 
     """
     model, meta = load_checkpoint(stem)
     entries = [o for o in read_manifest(dataset)["objects"] if o["split"] == split][:limit]
+    if not entries:  # a population built without this split: nothing to score, not a score of nan
+        return {"objects": 0, "views": views, "parts": 0, "step": int(meta["train_state"]["step"])}
     rows, levels, by_kind = [], [], {}
     for entry in tqdm(entries, desc=f"score {split}", unit="object", disable=not ON_TERMINAL):
         per_view, parts = score_object(model, load_object(dataset, entry), views)
@@ -279,7 +281,8 @@ def plot(records: list[dict[str, Any]], path: Path) -> None:
     sizes = [r["size"] for r in records]
     series = [(split, style, sizes, [r["scores"][split]["iou"] for r in records],
                [r["scores"][split]["spearman"] for r in records])
-              for split, style in (("train", "o-"), ("validation", "s-"), ("test", "^-"))]
+              for split, style in (("train", "o-"), ("validation", "s-"), ("test", "^-"))
+              if all(r["scores"][split]["objects"] for r in records)]
     plot_iou_and_spearman(series, "training objects", path, log_x=True)
 
 
@@ -363,6 +366,9 @@ def main() -> None:
     for r in records:
         for split in ("train", "validation", "test"):
             s = r["scores"][split]
+            if not s["objects"]:
+                print(f"{r['size']:8d} {split:10s}    0  (no {split} objects in this population)")
+                continue
             kinds = " ".join(f"{k} {v:.2f}" for k, v in s["spearman_by_kind"].items())
             print(f"{r['size']:8d} {split:10s} {s['objects']:4d} {s['iou']:6.3f} {s['chamfer']:8.3f} {s['f1']:6.3f} "
                   f"{s['spearman']:9.3f} {s['parts']:6d}  {kinds}")
@@ -371,6 +377,8 @@ def main() -> None:
                     print(f"{'':8s} {'  view ' + v:10s} {'':4s} {m['iou']:6.3f} {m['chamfer']:8.3f} {m['f1']:6.3f}")
     for stem, scores in references.items():
         for split, sc in scores.items():
+            if not sc["objects"]:
+                continue
             kinds = " ".join(f"{k} {v:.2f}" for k, v in sc["spearman_by_kind"].items())
             print(f"{Path(stem).name:>8.8s} {split:10s} {sc['objects']:4d} {sc['iou']:6.3f} {sc['chamfer']:8.3f} "
                   f"{sc['f1']:6.3f} {sc['spearman']:9.3f} {sc['parts']:6d}  {kinds}")
@@ -381,9 +389,12 @@ def main() -> None:
               f"train Spearman {top['train']['spearman']:.3f} "
               f"({'met' if top['train']['spearman'] >= GOAL_TRAIN_SPEARMAN else 'NOT met'}, "
               f"goal {GOAL_TRAIN_SPEARMAN})")
-        print(f"held-out (test) Spearman {top['test']['spearman']:.3f} "
-              f"({'met' if top['test']['spearman'] >= GOAL_HELD_OUT_SPEARMAN else 'NOT met'}, "
-              f"target {GOAL_HELD_OUT_SPEARMAN})")
+        if top["test"]["objects"]:
+            print(f"held-out (test) Spearman {top['test']['spearman']:.3f} "
+                  f"({'met' if top['test']['spearman'] >= GOAL_HELD_OUT_SPEARMAN else 'NOT met'}, "
+                  f"target {GOAL_HELD_OUT_SPEARMAN})")
+        else:
+            print("held-out (test) Spearman: not scored (no test objects in this population)")
         (args.out / "curve.json").write_text(json.dumps(records, indent=2))
         plot(records, args.out / "curve.png")
         print(f"wrote {args.out / 'curve.json'} and {args.out / 'curve.png'}")

@@ -175,6 +175,10 @@ def test_scale_scores_keep_each_views_own_means(scale_bench, tmp_path):
         assert both["by_view"][str(v)] == pytest.approx(alone["by_view"][str(v)])
     for k in ("iou", "chamfer", "f1"):
         assert both[k] == pytest.approx((both["by_view"]["0"][k] + both["by_view"]["2"][k]) / 2)
+    splits = {o["split"] for o in json.loads((tmp_path / "ds" / "manifest.json").read_text())["objects"]}
+    assert "validation" not in splits  # a split the dataset lacks is counted empty, not scored as nan
+    assert scale_bench.score_split(stem, tmp_path / "ds", "validation", [0], None) == {
+        "objects": 0, "views": [0], "parts": 0, "step": 7}
 
 
 def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line(tmp_path, monkeypatch, capsys):
