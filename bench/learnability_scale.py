@@ -124,10 +124,16 @@ class Variant:
                    "pixel_features": bool(model.get("pixel_features", False)), "seed": train_config.get("seed", 0),
                    "mode": train_config.get("mode", "tactile"), "init": train_config.get("init")}
         differs = {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
-        lambda1 = (train_config.get("loss") or {}).get("lambda1")
-        if self.wmse_weight is not None and lambda1 != self.wmse_weight:
-            differs["wmse_weight"] = (lambda1, self.wmse_weight)
+        asked = recipe_wmse_weight() if self.wmse_weight is None else self.wmse_weight
+        lambda1 = (train_config.get("loss") or {}).get("lambda1", asked)
+        if lambda1 != asked:
+            differs["wmse_weight"] = (lambda1, asked)
         return differs
+
+
+def recipe_wmse_weight() -> float:
+    """The shipped recipe's wMSE weight lambda1: what a run asked without ``--wmse-weight`` trains with."""
+    return float(load_train_config(CONFIGS / "tiny_tactile.yaml").loss_weights().lambda1)
 
 
 def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = None) -> dict[str, Any]:

@@ -118,6 +118,9 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     assert weighted.loss_weights().lambda1 == 2.0 and every.loss_weights().lambda1 != 2.0
     assert variant(seed=3, wmse_weight=2.0).trained_with(trained) == {
         "wmse_weight": (every.loss_weights().lambda1, 2.0)}
+    assert variant(seed=3, wmse_weight=every.loss_weights().lambda1).trained_with(trained) == {}
+    heavier = json.loads(json.dumps(scale_bench.recipe(tmp_path / "ds", tmp_path / "o", 500, variant(wmse_weight=2.0))))
+    assert variant().trained_with(heavier) == {"wmse_weight": (2.0, every.loss_weights().lambda1)}
     combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
     rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
                                **combined})
