@@ -64,6 +64,9 @@ from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParam
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "tactile_field_ros/model/configs"
 GOAL_TRAIN_IOU, GOAL_TRAIN_SPEARMAN, GOAL_HELD_OUT_SPEARMAN = 0.35, 0.8, 0.7
+#: Also checkpoint mid-epoch this often: at 240 objects x 24 views one epoch is about half an hour of the 2 cores,
+#: so an interrupted run would otherwise lose up to that much.
+CHECKPOINT_MINUTES = 10.0
 
 ON_TERMINAL = sys.stderr.isatty()  # bars for a person watching; a log file keeps the one-line records
 
@@ -156,7 +159,8 @@ def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = N
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
-               views=variant.views, seed=variant.seed, max_minutes=None, checkpoint_every=1, keep_checkpoints=True,
+               views=variant.views, seed=variant.seed, max_minutes=None, checkpoint_every=1,
+               checkpoint_minutes=CHECKPOINT_MINUTES, keep_checkpoints=True,
                resume=True, device="cpu",
                num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=ON_TERMINAL, log_every=20, name="model")
     return cfg

@@ -92,6 +92,7 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     one = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(views=[0, 3])))
     assert every.views is None and one.views == [0, 3]
     assert every.keep_checkpoints  # every epoch's weights: the stopping step is chosen on validation later
+    assert every.checkpoint_minutes == scale_bench.CHECKPOINT_MINUTES  # a long epoch is not lost when cut off
     assert [k for k in vars(every) if vars(every)[k] != vars(one)[k]] == ["views"]
     framed = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500,
                                                   variant(network_frame="object", pixel_features=True)))
