@@ -63,6 +63,7 @@ from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParam
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "tactile_field_ros/model/configs"
+OURS_CONFIG = CONFIGS / "tiny_tactile.yaml"  # the recipe's loss and sampling (and its default wMSE weight)
 GOAL_TRAIN_IOU, GOAL_TRAIN_SPEARMAN, GOAL_HELD_OUT_SPEARMAN = 0.35, 0.8, 0.7
 #: Also checkpoint mid-epoch this often: at 240 objects x 24 views one epoch is about half an hour of the 2 cores,
 #: so an interrupted run would otherwise lose up to that much.
@@ -136,13 +137,13 @@ class Variant:
 
 def recipe_wmse_weight() -> float:
     """The shipped recipe's wMSE weight lambda1: what a run asked without ``--wmse-weight`` trains with."""
-    return float(load_train_config(CONFIGS / "tiny_tactile.yaml").loss_weights().lambda1)
+    return float(load_train_config(OURS_CONFIG).loss_weights().lambda1)
 
 
 def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = None) -> dict[str, Any]:
     """Ours with rung 1's best changes, ``steps`` optimizer steps (cosine over them), from ``variant.init``."""
     variant = variant or Variant()
-    ours = load_train_config(CONFIGS / "tiny_tactile.yaml")
+    ours = load_train_config(OURS_CONFIG)
     scratch = load_train_config(CONFIGS / "tiny_photometric_only.yaml")
     keep = ("mode", "lr", "lr_min", "betas", "loss", "side_views", "patch_size", "render_res_min", "render_res_max",
             "bg_color", "voxel_samples", "object_fraction", "contact_fraction", "amp", "batch_size")

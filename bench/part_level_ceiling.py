@@ -422,8 +422,9 @@ def main() -> None:
         if unread:
             raise SystemExit(f"part_level_ceiling: {args.read_kinds} has no kind for {len(unread)} held-out "
                              f"objects ({', '.join(unread[:3])}...)")
-        wrong = sum(kind_read[o] != k for o, k in {(r.object_id, r.kind) for r in rows if r.split in HELD_OUT})
-        print(f"kinds read from the images: {wrong} of {len(kind_read)} held-out objects wrong")
+        held_kinds = {(r.object_id, r.kind) for r in rows if r.split in HELD_OUT}
+        wrong = sum(kind_read[o] != k for o, k in held_kinds)
+        print(f"kinds read from the images: {wrong} of {len(held_kinds)} held-out objects wrong")
     print_scores(train, rows, args.neighbours, kind_read)
     if args.train_objects:
         total = len({r.object_id for r in train})
