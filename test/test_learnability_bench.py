@@ -243,3 +243,12 @@ def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line
     monkeypatch.setattr(sys, "argv", [argv[0], str(tmp_path / "elsewhere")])
     with pytest.raises(SystemExit, match="no checkpoints/last.json yet"):
         progress.main()
+
+
+def test_neighbour_table_reads_the_nearest_parts_of_the_kind_asked():
+    ceiling = _load("part_level_ceiling")
+    feats = np.array([[0.0, 0.0], [0.1, 0.0], [5.0, 5.0], [5.1, 5.0]])
+    table = ceiling.NeighbourTable(feats, np.array([0.1, 0.3, 0.8, 0.9]), ["plant", "plant", "heavy", "light"], 2)
+    assert table.level(np.array([0.05, 0.0]), None) == pytest.approx(0.2)  # the two nearest, any kind
+    assert table.level(np.array([0.05, 0.0]), "heavy") == pytest.approx(0.8)  # told the kind: only heavy parts
+    assert table.level(np.array([0.0, 0.0]), "bottle") is None  # no training part of that kind
