@@ -29,11 +29,13 @@ Variants of the recipe (``Variant``; each needs its own ``--out``, and a run on 
 occupancy, so the bench trains it and leaves its scoring to ``tactile-field evaluate --baseline``, which
 calibrates the occupancy level on training objects as for the shipped pair), ``--init CHECKPOINT`` (start from
 a checkpoint instead of from scratch: the paper's order, a photometric-only run fine-tuned with the full loss;
-the checkpoint's architecture must be the one asked, since ``train()`` takes the model from it).
+the checkpoint's architecture must be the one asked, since ``train()`` takes the model from it),
+``--wmse-weight`` (the wMSE weight lambda1), ``--kind-head`` (the network reads the object's kind, trained on
+the dataset's kind labels, and conditions its triplanes on it; its scores then include ``kind_accuracy``).
 
 Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
        [--steps 3000] [--network-frame object] [--pixel-features] [--seed 0] [--mode photometric_only]
-       [--init runs/.../model_150/model] [--out runs/learnability_scale]
+       [--init runs/.../model_150/model] [--wmse-weight 2.0] [--kind-head] [--out runs/learnability_scale]
 """
 
 from __future__ import annotations
@@ -56,7 +58,7 @@ from tactile_field_ros.model.checkpoint import load_checkpoint, read_checkpoint_
 from tactile_field_ros.model.config import NETWORK_FRAMES
 from tactile_field_ros.model.dataset import load_object, read_manifest
 from tactile_field_ros.model.losses import CONTACT_EPS
-from tactile_field_ros.model.predict import SourceCamera, predict_field
+from tactile_field_ros.model.predict import SourceCamera, predict_field, predict_kind
 from tactile_field_ros.model.training import MODES, load_train_config, train
 from tactile_field_ros.validation import ValidationError
 from tactile_field_ros_nodes.jobs.synthetic_dataset import SyntheticDatasetParams, assemble
@@ -83,6 +85,7 @@ class Variant:
     ``mode``: the training mode (``training.MODES``): ours' full loss, or the photometric-only baseline's.
     ``init``: the checkpoint training starts from (None: from scratch). ``wmse_weight``: the volumetric loss's
     wMSE weight lambda1 (None: the shipped recipe's); rung 1 fits the touched level only with it raised.
+    ``kind_head``: the network also reads the object's kind, supervised, and conditions on it (``kind_head.py``).
     """
 
     views: list[int] | None = None
@@ -92,6 +95,7 @@ class Variant:
     mode: str = "tactile"
     init: str | None = None
     wmse_weight: float | None = None
+    kind_head: bool = False
 
     @property
     def scored_here(self) -> bool:
@@ -105,7 +109,8 @@ class Variant:
         loss = ", photometric loss only" if self.mode == "photometric_only" else ""
         start = "from scratch" if self.init is None else f"from {self.init}"
         wmse = "" if self.wmse_weight is None else f", wMSE weight {self.wmse_weight:g}"
-        return f"{start}, {views}, {self.network_frame} frame{pixels}{loss}{wmse}, seed {self.seed}"
+        kind = ", kind head" if self.kind_head else ""
+        return f"{start}, {views}, {self.network_frame} frame{pixels}{kind}{loss}{wmse}, seed {self.seed}"
 
     def init_mismatch(self) -> str | None:
         """Why ``init`` cannot start this variant (its architecture is another), or None.
@@ -117,7 +122,8 @@ class Variant:
             return None
         model = read_checkpoint_meta(self.init)["model"]
         have = {"network_frame": model.get("network_frame", "source"),
-                "pixel_features": bool(model.get("pixel_features", False))}
+                "pixel_features": bool(model.get("pixel_features", False)),
+                "kind_head": bool(model.get("kind_head", False))}
         differs = [f"{k} {v!r}, not {getattr(self, k)!r}" for k, v in have.items() if v != getattr(self, k)]
         return f"--init {self.init}: its model has {', '.join(differs)}" if differs else None
 
@@ -125,7 +131,8 @@ class Variant:
         """Where a run's ``train_config.json`` differs from this variant: {key: (trained, asked)}."""
         model = train_config.get("model") or {}
         trained = {"views": train_config.get("views"), "network_frame": model.get("network_frame", "source"),
-                   "pixel_features": bool(model.get("pixel_features", False)), "seed": train_config.get("seed", 0),
+                   "pixel_features": bool(model.get("pixel_features", False)),
+                   "kind_head": bool(model.get("kind_head", False)), "seed": train_config.get("seed", 0),
                    "mode": train_config.get("mode", "tactile"), "init": train_config.get("init")}
         differs = {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
         asked = recipe_wmse_weight() if self.wmse_weight is None else self.wmse_weight
@@ -151,7 +158,7 @@ def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = N
     cfg["mode"] = variant.mode
     cfg.update(model={**(scratch.model if isinstance(scratch.model, dict) else {"preset": scratch.model}),
                       "triplane_upsample": 4, "network_frame": variant.network_frame,
-                      "pixel_features": variant.pixel_features},
+                      "pixel_features": variant.pixel_features, "kind_head": variant.kind_head},
                lr_multipliers=scratch.lr_multipliers, warmup_steps=scratch.warmup_steps, freeze=[],
                init=variant.init)
     cfg["loss"] = {**cfg["loss"], "taus": list(EVAL_TAUS)}
@@ -184,26 +191,36 @@ def score_object(model: Any, arrays: dict[str, np.ndarray], views: list[int]) ->
     return per_view, levels
 
 
+def read_kind(model: Any, image: np.ndarray) -> str | None:
+    """The kind a model with a kind head reads from one view (its most probable), or None without one."""
+    probabilities = predict_kind(model, image)
+    return None if probabilities is None else max(probabilities, key=probabilities.get)
+
+
 def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: int | None) -> dict[str, Any]:
     """Tau-averaged IoU / Chamfer / F1 over (object, view) pairs and the part-level Spearman of a split.
 
     ``by_view`` keeps each scored view's own means: with ``--train-views`` a training object is scored from a
-    view it trained on and from one it did not.
+    view it trained on and from one it did not. A model with a kind head also gets ``kind_accuracy``: the
+    share of scored views whose kind it reads right.
     """
     model, meta = load_checkpoint(stem)
     entries = [o for o in read_manifest(dataset)["objects"] if o["split"] == split][:limit]
     if not entries:  # a population built without this split: nothing to score, not a score of nan
         return {"objects": 0, "views": views, "parts": 0, "step": int(meta["train_state"]["step"])}
-    rows, levels, by_kind = [], [], {}
+    rows, levels, by_kind, kinds_right = [], [], {}, 0
     for entry in tqdm(entries, desc=f"score {split}", unit="object", disable=not ON_TERMINAL):
-        per_view, parts = score_object(model, load_object(dataset, entry), views)
+        arrays = load_object(dataset, entry)
+        per_view, parts = score_object(model, arrays, views)
         rows += list(zip(views, per_view))
         levels += parts
         by_kind.setdefault(entry["kind"], []).extend(parts)
+        kinds_right += sum(read_kind(model, arrays["images"][v]) == entry["kind"] for v in views)
     metrics = ("iou", "chamfer", "f1")
     mean = {k: float(np.mean([r[k] for _, r in rows])) for k in metrics}
     by_view = {str(v): {k: float(np.mean([r[k] for w, r in rows if w == v])) for k in metrics} for v in views}
-    return {"objects": len(entries), "views": views, **mean, "by_view": by_view, "parts": len(levels),
+    kind = {} if model.kind_head is None else {"kind_accuracy": kinds_right / len(rows)}
+    return {**kind, "objects": len(entries), "views": views, **mean, "by_view": by_view, "parts": len(levels),
             "spearman": level_rank_correlation(levels),
             "spearman_by_kind": {k: level_rank_correlation(v) for k, v in sorted(by_kind.items())},
             "step": int(meta["train_state"]["step"])}
@@ -225,7 +242,8 @@ def run_size(size: int, samples: Path, params: SyntheticDatasetParams, out: Path
         said = ", ".join(f"{key} {was!r}, not {asked!r}" for key, (was, asked) in differs.items())
         raise SystemExit(f"{run}: trained with {said}: use another --out")
     record.update(train_views=variant.views, network_frame=variant.network_frame,
-                  pixel_features=variant.pixel_features, seed=variant.seed, mode=variant.mode, init=variant.init)
+                  pixel_features=variant.pixel_features, kind_head=variant.kind_head, seed=variant.seed,
+                  mode=variant.mode, init=variant.init)
     last = run / "checkpoints" / "last.json"
     done = json.loads(last.read_text())["train_state"]["step"] if last.is_file() else 0
     if done < steps:
@@ -318,6 +336,9 @@ def main() -> None:
     ap.add_argument("--init", default=None, metavar="CHECKPOINT",
                     help="start from this checkpoint (e.g. a --mode photometric_only run's model_N/model) "
                          "instead of from scratch; use a fresh --out per choice")
+    ap.add_argument("--kind-head", action="store_true",
+                    help="the network also reads the object's kind from the image, supervised by the dataset's "
+                         "kind labels, and conditions its triplanes on it; use a fresh --out per choice")
     ap.add_argument("--wmse-weight", type=float, default=None, metavar="LAMBDA1",
                     help="the wMSE weight lambda1 (default: the shipped recipe's); use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
@@ -337,7 +358,8 @@ def main() -> None:
     if args.wmse_weight is not None and not (np.isfinite(args.wmse_weight) and args.wmse_weight > 0):
         raise SystemExit(f"--wmse-weight must be a positive number, got {args.wmse_weight}")
     variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed, args.mode,
-                      None if args.init is None else str(Path(args.init).resolve()), args.wmse_weight)
+                      None if args.init is None else str(Path(args.init).resolve()), args.wmse_weight,
+                      args.kind_head)
     try:
         mismatch = variant.init_mismatch()
     except ValidationError as exc:  # no checkpoint there, or a damaged one

@@ -38,6 +38,7 @@ from tactile_field_ros.types import ValidationError
 
 SPLITS = ("train", "validation")
 METRICS = ("iou", "chamfer", "f1", "spearman")
+OPTIONAL_METRICS = ("kind_accuracy",)  # a model with a kind head: the share of views whose kind it reads right
 
 
 def _scale_bench() -> Any:
@@ -75,7 +76,8 @@ def score_checkpoint(scale: Any, stem: Path, step: int, dataset: Path, train_obj
         scores = scale.score_split(stem, dataset, split, views, limit)
         if scores["step"] != step:  # the training wrote a newer checkpoint between the two reads
             raise ValidationError(f"{stem}: moved from step {step} to {scores['step']} while scored; run again")
-        record[split] = {k: round(float(scores[k]), 4) for k in METRICS} | {"objects": scores["objects"]}
+        record[split] = {k: round(float(scores[k]), 4) for k in METRICS + OPTIONAL_METRICS if k in scores} | {
+            "objects": scores["objects"]}
     record["seconds"] = round(time.monotonic() - started, 1)
     return record
 
@@ -167,11 +169,14 @@ def main() -> None:
                                       model_dir / "progress_references.json")
     except (ValidationError, FileNotFoundError) as exc:
         raise SystemExit(f"--reference: {exc}") from None
-    print(f"{'step':>7s} " + " ".join(f"{s + ' ' + m:>17s}" for s in SPLITS for m in ("IoU", "F1", "Spearman")))
+    columns = {"iou": "IoU", "f1": "F1", "spearman": "Spearman"}
+    if any("kind_accuracy" in r[s] for r in records for s in SPLITS):  # a model with a kind head
+        columns["kind_accuracy"] = "kind"
+    print(f"{'step':>7s} " + " ".join(f"{s + ' ' + m:>17s}" for s in SPLITS for m in columns.values()))
     for r in records:
-        print(f"{r['step']:7d} " + " ".join(f"{r[s][m]:17.3f}" for s in SPLITS for m in ("iou", "f1", "spearman")))
+        print(f"{r['step']:7d} " + " ".join(f"{r[s].get(m, float('nan')):17.3f}" for s in SPLITS for m in columns))
     for stem, r in references.items():
-        cells = [""] * 3 + [f"{r[m]:.3f}" for m in ("iou", "f1", "spearman")]  # under the validation columns
+        cells = [""] * len(columns) + [f"{r.get(m, float('nan')):.3f}" for m in columns]  # under validation
         print(f"{'ref':>7s} " + " ".join(f"{c:>17s}" for c in cells) + f"   {Path(stem).name}")
     plot(scale, records, model_dir / "progress.png", references)
     print(f"wrote {log} and {model_dir / 'progress.png'}")

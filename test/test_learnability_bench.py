@@ -122,6 +122,11 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     assert variant(seed=3, wmse_weight=every.loss_weights().lambda1).trained_with(trained) == {}
     heavier = json.loads(json.dumps(scale_bench.recipe(tmp_path / "ds", tmp_path / "o", 500, variant(wmse_weight=2.0))))
     assert variant().trained_with(heavier) == {"wmse_weight": (2.0, every.loss_weights().lambda1)}
+    kinded = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500, variant(kind_head=True)))
+    assert [k for k in vars(every) if vars(every)[k] != vars(kinded)[k]] == ["model"]
+    assert get_config(kinded.model).kind_head and not get_config(every.model).kind_head
+    assert variant(seed=3, kind_head=True).trained_with(trained) == {"kind_head": (False, True)}
+    assert "kind head" in variant(kind_head=True).describe() and "kind head" not in variant().describe()
     combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
     rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
                                **combined})
@@ -183,6 +188,17 @@ def test_scale_scores_keep_each_views_own_means(scale_bench, tmp_path):
     assert "validation" not in splits  # a split the dataset lacks is counted empty, not scored as nan
     assert scale_bench.score_split(stem, tmp_path / "ds", "validation", [0], None) == {
         "objects": 0, "views": [0], "parts": 0, "step": 7}
+    assert "kind_accuracy" not in both  # only a model that reads the kind is scored on it
+    kinded = TactileLRM({**MICRO_MODEL, "kind_head": True})
+    with torch.no_grad():  # a head that reads every image as heavy, the toy balls' kind
+        kinded.kind_head.classifier.weight.zero_()
+        kinded.kind_head.classifier.bias.copy_(torch.tensor([0.0, 0.0, 5.0]))
+    stem = save_checkpoint(tmp_path / "k", kinded, train_state={"step": 9}).with_suffix("")
+    assert scale_bench.score_split(stem, tmp_path / "ds", "train", [0, 2], None)["kind_accuracy"] == 1.0
+    with torch.no_grad():
+        kinded.kind_head.classifier.bias.copy_(torch.tensor([5.0, 0.0, 0.0]))  # every image a plant
+    stem = save_checkpoint(tmp_path / "k", kinded, train_state={"step": 9}).with_suffix("")
+    assert scale_bench.score_split(stem, tmp_path / "ds", "train", [0, 2], None)["kind_accuracy"] == 0.0
 
 
 def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line(tmp_path, monkeypatch, capsys):

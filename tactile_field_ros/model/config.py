@@ -70,6 +70,9 @@ class ModelConfig:
     network_frame: str = "source"
     # pixel-aligned image features added to the decoder (pixel_features.py); False = OpenLRM's triplane decoder
     pixel_features: bool = False
+    # the object's kind read from the CLS token, supervised, and conditioning the transformer (kind_head.py);
+    # False = OpenLRM's network
+    kind_head: bool = False
     # OSG-style triplane decoder: 4 linear layers, output (sigma, rgb)
     decoder_hidden: int = 64
     decoder_layers: int = 4

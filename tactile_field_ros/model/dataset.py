@@ -30,6 +30,7 @@ from torch.utils.data import Dataset
 from tqdm import tqdm
 
 from tactile_field_ros.model.camera import camera_feature, normalize_intrinsics, object_to_network
+from tactile_field_ros.model.kind_head import kind_index
 from tactile_field_ros.model.losses import CONTACT_EPS
 from tactile_field_ros.model.voxel_sampling import index_to_points, sample_voxels
 from tactile_field_ros.types import ValidationError
@@ -232,7 +233,8 @@ class TactileFieldDataset(Dataset):
     ``object_to_net`` (4, 4); ``view_images`` (1 + side_views, 3, H, W) the source and side views;
     ``view_c2w`` (1 + side_views, 4, 4) their poses in the network frame; ``view_intrinsics`` normalized;
     ``points`` (n, 3) voxel centres in the network frame, ``target`` (n,) ground-truth S there and ``weights``
-    (n,) importance weights (all voxels with weight 1 when ``voxel_samples`` is None).
+    (n,) importance weights (all voxels with weight 1 when ``voxel_samples`` is None); ``kind`` the object's
+    class index in ``kinds.KINDS`` (``kind_head.UNKNOWN_KIND`` when its manifest kind is not one of them).
     """
 
     def __init__(self, root: str | os.PathLike[str], split: str | None = "train", *, side_views: int = 2,
@@ -315,5 +317,6 @@ class TactileFieldDataset(Dataset):
             "target": torch.from_numpy(field[idx].astype(np.float32)),
             "weights": torch.from_numpy(weights),
             "object_index": torch.tensor(obj_index),
+            "kind": torch.tensor(kind_index(self.objects[obj_index].get("kind"))),
             "view": torch.tensor(src),
         }

@@ -44,11 +44,17 @@ class LossWeights:
     # MSE is the part's level times its press coverage. Below 1 the field is taught the level a press would
     # feel, on every surface (measured against 1 in weights/EVALUATION.md).
     untouched_weight: float = 1.0
+    # Weight of the kind cross-entropy (kind_head.kind_loss) for a model with a kind head; not in the paper.
+    # At 0.5 the untrained head's loss (ln 3 = 1.1) starts about as large as lambda4 * L_v.
+    lambda_kind: float = 0.5
 
     def __post_init__(self) -> None:
         u = self.untouched_weight
         if isinstance(u, bool) or not isinstance(u, int | float) or not (math.isfinite(u) and 0.0 <= u <= 1.0):
             raise ValueError(f"untouched_weight must be a number in [0, 1], got {u!r}")
+        k = self.lambda_kind
+        if isinstance(k, bool) or not isinstance(k, int | float) or not (math.isfinite(k) and k >= 0.0):
+            raise ValueError(f"lambda_kind must be a finite number >= 0, got {k!r}")
 
 
 def _weighted_mean(values: torch.Tensor, weights: torch.Tensor | None, mask: torch.Tensor) -> torch.Tensor:
@@ -147,8 +153,9 @@ def volumetric_loss(pred: torch.Tensor, target: torch.Tensor, w: LossWeights,
     return {"wmse": wmse, "soft_iou": iou, "volumetric": w.lambda1 * wmse + w.lambda2 * iou}
 
 
-def total_loss(photometric: torch.Tensor | None, volumetric: torch.Tensor | None, w: LossWeights) -> torch.Tensor:
-    r"""L = lambda3 L_p + lambda4 L_v (paper eq. 11); a missing term (None) is left out."""
+def total_loss(photometric: torch.Tensor | None, volumetric: torch.Tensor | None, w: LossWeights,
+               kind: torch.Tensor | None = None) -> torch.Tensor:
+    r"""L = lambda3 L_p + lambda4 L_v (paper eq. 11) [+ lambda_kind L_kind]; a missing term (None) is left out."""
     if photometric is None and volumetric is None:
         raise ValueError("total_loss: both terms are None")
     out = 0.0
@@ -156,6 +163,8 @@ def total_loss(photometric: torch.Tensor | None, volumetric: torch.Tensor | None
         out = out + w.lambda3 * photometric
     if volumetric is not None:
         out = out + w.lambda4 * volumetric
+    if kind is not None:
+        out = out + w.lambda_kind * kind
     return out  # type: ignore[return-value]
 
 

@@ -19,6 +19,7 @@ from torch import nn
 
 from tactile_field_ros.model.camera import CameraEmbedder, pixel_rays
 from tactile_field_ros.model.config import ModelConfig, get_config
+from tactile_field_ros.model.kind_head import KindHead
 from tactile_field_ros.model.pixel_features import PixelAlignedFeatures, PixelContext
 from tactile_field_ros.model.projection_bias import cross_attention_bias
 from tactile_field_ros.model.renderer import render_rays
@@ -48,15 +49,28 @@ class TactileLRM(nn.Module):
         self.synthesizer = Synthesizer(cfg.triplane_dim, cfg.decoder_hidden, cfg.decoder_layers)
         # pixel-aligned image features for the decoder (pixel_features.py); absent in OpenLRM presets
         self.pixel_features = PixelAlignedFeatures(cfg.encoder_dim, cfg.decoder_hidden) if cfg.pixel_features else None
+        # the object's kind from the CLS token, conditioning the transformer (kind_head.py); absent in OpenLRM presets
+        self.kind_head = KindHead(cfg.encoder_dim, cfg.camera_dim) if cfg.kind_head else None
 
     # --- image -> triplanes -------------------------------------------------------------------------------
     def encode_image(self, image: torch.Tensor) -> torch.Tensor:
         """(N, 3, H, W) in [0, 1] -> image tokens (N, 1 + P, E)."""
         return self.encoder(image)
 
-    def triplane_tokens(self, image_tokens: torch.Tensor, camera: torch.Tensor) -> torch.Tensor:
-        """Transformer over the learned tokens, conditioned on the image and the 16-d camera."""
+    def kind_logits(self, image_tokens: torch.Tensor) -> torch.Tensor | None:
+        """(N, len(KINDS)) logits of the object's kind read from the image (None for a model without a kind head)."""
+        return None if self.kind_head is None else self.kind_head(image_tokens)
+
+    def triplane_tokens(self, image_tokens: torch.Tensor, camera: torch.Tensor,
+                        kind_logits: torch.Tensor | None = None) -> torch.Tensor:
+        """Transformer over the learned tokens, conditioned on the image, the 16-d camera and the kind read.
+
+        ``kind_logits`` are this image's own (``kind_logits``), passed when the caller has them already.
+        """
         cond = self.camera_embedder(camera)
+        if self.kind_head is not None:
+            logits = self.kind_logits(image_tokens) if kind_logits is None else kind_logits
+            cond = cond + self.kind_head.condition(logits).to(cond.dtype)
         x = self.pos_embed.expand(image_tokens.shape[0], -1, -1)
         bias = None
         sigma = self.config.cross_attn_projection_sigma
@@ -159,18 +173,23 @@ class TactileLRM(nn.Module):
         """One call for training (so DDP sees a single forward): planes, field at points, rendered rays.
 
         ``points`` (N, M, 3) network-frame query points -> ``field`` (N, M) = S; ``ray_origins``/``ray_dirs``
-        (N, R, 3) -> ``rgb`` (N, R, 3) and ``opacity`` (N, R).
+        (N, R, 3) -> ``rgb`` (N, R, 3) and ``opacity`` (N, R); a model with a kind head also returns its
+        ``kind_logits`` (N, len(KINDS)).
         """
         if self.trunk_frozen():  # paper's fine-tuning: no graph (and no memory) for the frozen trunk
             with torch.no_grad():
                 image_tokens = self.encode_image(image)
-                tokens = self.triplane_tokens(image_tokens, camera)
+                kind_logits = self.kind_logits(image_tokens)
+                tokens = self.triplane_tokens(image_tokens, camera, kind_logits)
         else:
             image_tokens = self.encode_image(image)
-            tokens = self.triplane_tokens(image_tokens, camera)
+            kind_logits = self.kind_logits(image_tokens)
+            tokens = self.triplane_tokens(image_tokens, camera, kind_logits)
         planes = self.upsample(tokens)
         pixels = self.pixel_context(image, image_tokens, camera)
         out: dict[str, torch.Tensor] = {"planes": planes}
+        if kind_logits is not None:
+            out["kind_logits"] = kind_logits
         if points is not None:
             out["field"] = self.tactile_field(planes, points, pixels)
         if ray_origins is not None and ray_dirs is not None:
@@ -182,8 +201,10 @@ class TactileLRM(nn.Module):
         return out
 
     def trunk_frozen(self) -> bool:
-        """True when encoder, camera embedding, triplane tokens and transformer all have requires_grad False."""
+        """True when encoder, camera embedding, triplane tokens, transformer and kind head have requires_grad False."""
         trunk = [self.encoder, self.camera_embedder, self.transformer]
+        if self.kind_head is not None:  # it conditions the transformer: trainable, it needs the trunk's graph
+            trunk.append(self.kind_head)
         return not self.pos_embed.requires_grad and not any(p.requires_grad for m in trunk for p in m.parameters())
 
     def num_parameters(self) -> int:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
+from tactile_field_ros.kinds import KINDS
 from tactile_field_ros.model.camera import (
     camera_feature,
     canonical_c2w,
@@ -149,3 +150,20 @@ def predict_field(model: TactileLRM, image: np.ndarray | torch.Tensor,
         timings.encoder_s, timings.transformer_s, timings.field_s = t1 - t0, t2 - t1, t3 - t2
     model.train(was_training)
     return out.reshape(grid_shape).cpu().numpy()
+
+
+@torch.no_grad()
+def predict_kind(model: TactileLRM, image: np.ndarray | torch.Tensor) -> dict[str, float] | None:
+    """The object's kind as the model reads it from ``image``: {kind: probability}, or None without a kind head.
+
+    This is the reading that conditions the model's field (``kind_head.py``), so a wrong kind here explains
+    a field at another kind's levels.
+    """
+    if model.kind_head is None:
+        return None
+    was_training = model.training
+    model.eval()
+    device = next(model.parameters()).device
+    logits = model.kind_logits(model.encode_image(_as_image_tensor(image)[None].to(device)))
+    model.train(was_training)
+    return dict(zip(KINDS, logits[0].float().softmax(-1).cpu().tolist(), strict=True))

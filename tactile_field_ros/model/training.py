@@ -31,6 +31,7 @@ from tactile_field_ros.model.checkpoint import checkpoint_stem, load_checkpoint,
 from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.dataset import TactileFieldDataset
 from tactile_field_ros.model.device import resolve_device as resolve_torch_device
+from tactile_field_ros.model.kind_head import kind_loss
 from tactile_field_ros.model.losses import LossWeights, load_lpips, photometric_loss, total_loss, volumetric_loss
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.openlrm import load_openlrm
@@ -422,7 +423,14 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
                                       batch["weights"].to(device))
                 terms.update(vol)
                 lv = vol["volumetric"]
-            loss = total_loss(lp, lv, weights) if use_field else lp
+            lk = None
+            if "kind_logits" in out:  # the model reads the object's kind: supervise it with the dataset's label
+                lk = kind_loss(out["kind_logits"], batch["kind"].to(device))
+                terms["kind"] = lk
+            if use_field:
+                loss = total_loss(lp, lv, weights, lk)
+            else:  # the photometric-only baseline's loss is L_p unweighted, as before
+                loss = lp if lk is None else lp + weights.lambda_kind * lk
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
             if cfg.grad_clip:

@@ -14,12 +14,11 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
+from tactile_field_ros.kinds import KINDS
 from tactile_field_ros.types import VoxelGrid
 from tactile_field_ros.validation import ValidationError
 
 __all__ = ["KINDS", "ball_obstacle", "blurred_prediction", "occupancy_baseline", "synthetic_field"]
-
-KINDS = ("plant", "light", "heavy")
 
 
 def _centres(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -13,11 +13,10 @@ from functools import cached_property
 
 import numpy as np
 
+from tactile_field_ros.kinds import KINDS
 from tactile_field_ros.synth.raycast import RayHits, raycast_parts
 from tactile_field_ros.synth.sdf import sdf_normals
 from tactile_field_ros.synth.tactile import Part, friction_cap_force
-
-KINDS = ("plant", "light", "heavy")
 
 
 @dataclass
