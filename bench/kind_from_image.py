@@ -15,8 +15,14 @@ Nothing here is shipped; the encoder is a copy. Training is on CPU unless ``--de
 ``--kinds-out`` writes each held-out object's kind as read from its source views 0 and 7, for
 ``bench/part_level_ceiling.py --read-kinds``: a reader of the pixels alone, kind included.
 
+``--save-network STEM`` writes a whole network of the checkpoint's architecture (which must have a kind head,
+``kind_head: true``) whose encoder and kind classifier are the ones trained here and whose other parts are
+freshly initialized (``--from-scratch``) or the checkpoint's: a start for ``learnability_scale.py --init``, so
+the field is trained on an encoder that already tells the kinds. Trained at batch 1 with the field losses,
+an encoder from scratch does not learn them (weights/EVALUATION.md, "A kind head in the network").
+
 Usage: python bench/kind_from_image.py CHECKPOINT DATASET [DATASET ...] [--epochs 8] [--from-scratch]
-       [--kinds-out kinds.json]
+       [--kinds-out kinds.json] [--save-network runs/kind_pretrained]
 """
 
 from __future__ import annotations
@@ -36,11 +42,11 @@ from tqdm import tqdm
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from part_level_ceiling import HELD_OUT  # noqa: E402  (a sibling bench script, not a package)
 
-from tactile_field_ros.model.checkpoint import checkpoint_stem, load_checkpoint  # noqa: E402
+from tactile_field_ros.kinds import KINDS  # noqa: E402
+from tactile_field_ros.model.checkpoint import checkpoint_stem, load_checkpoint, save_checkpoint  # noqa: E402
 from tactile_field_ros.model.dataset import load_object, read_manifest  # noqa: E402
 from tactile_field_ros.model.device import resolve_device  # noqa: E402
 from tactile_field_ros.model.network import TactileLRM  # noqa: E402
-from tactile_field_ros.synth.objects import KINDS  # noqa: E402
 
 
 class KindClassifier(nn.Module):
@@ -115,6 +121,9 @@ def main() -> None:
     ap.add_argument("--kinds-out", type=Path, default=None,
                     help="write the held-out objects' kinds as read after the last epoch (JSON, for "
                          "part_level_ceiling.py --read-kinds)")
+    ap.add_argument("--save-network", type=Path, default=None, metavar="STEM",
+                    help="write the network (architecture of CHECKPOINT, which needs kind_head) with this encoder "
+                         "and kind classifier, for learnability_scale.py --init")
     ap.add_argument("--kind-views", type=int, nargs="+", default=[0, 7],
                     help="the views --kinds-out reads each object from (bench/part_levels.py's)")
     args = ap.parse_args()
@@ -124,7 +133,12 @@ def main() -> None:
     torch.manual_seed(args.seed)
     device = resolve_device(args.device)
     network, _ = load_checkpoint(checkpoint_stem(args.checkpoint))
-    encoder = TactileLRM(network.config).encoder if args.from_scratch else network.encoder
+    if args.save_network is not None and network.kind_head is None:
+        raise SystemExit(f"kind_from_image: --save-network: {args.checkpoint} has no kind head (kind_head: true) to "
+                         "carry the classifier")
+    if args.from_scratch:  # a fresh network: its encoder is trained here, its other parts start from their init
+        network = TactileLRM(network.config)
+    encoder = network.encoder
     model = KindClassifier(encoder, network.config.encoder_dim).to(device)
     data, ids = load_views(args.datasets)
     if "train" not in data:
@@ -163,6 +177,13 @@ def main() -> None:
                                               "epochs": args.epochs, "views": args.kind_views,
                                               "kinds": kinds_read}, indent=2))
         print(f"wrote {args.kinds_out}")
+    if args.save_network is not None:
+        with torch.no_grad():  # the classifier trained here becomes the network's kind head
+            network.kind_head.classifier.load_state_dict(model.head.state_dict())
+        path = save_checkpoint(args.save_network, network.cpu(), train_state={
+            "step": 0, "kind_pretraining": {"checkpoint": str(args.checkpoint), "from_scratch": args.from_scratch,
+                                            "epochs": args.epochs, "batch": args.batch, "lr": args.lr}})
+        print(f"wrote {path}")
 
 
 if __name__ == "__main__":
