@@ -31,11 +31,13 @@ calibrates the occupancy level on training objects as for the shipped pair), ``-
 a checkpoint instead of from scratch: the paper's order, a photometric-only run fine-tuned with the full loss;
 the checkpoint's architecture must be the one asked, since ``train()`` takes the model from it),
 ``--wmse-weight`` (the wMSE weight lambda1), ``--kind-head`` (the network reads the object's kind, trained on
-the dataset's kind labels, and conditions its triplanes on it; its scores then include ``kind_accuracy``).
+the dataset's kind labels, and conditions its triplanes on it; its scores then include ``kind_accuracy``),
+``--kind-batch N`` (N more images a step for the kind loss: from one image a step it does not learn the kind).
 
 Usage: nice -n 10 python bench/learnability_scale.py --samples data/synthetic [--sizes 30 100 300 1000]
        [--steps 3000] [--network-frame object] [--pixel-features] [--seed 0] [--mode photometric_only]
-       [--init runs/.../model_150/model] [--wmse-weight 2.0] [--kind-head] [--out runs/learnability_scale]
+       [--init runs/.../model_150/model] [--wmse-weight 2.0] [--kind-head] [--kind-batch 16]
+       [--out runs/learnability_scale]
 """
 
 from __future__ import annotations
@@ -86,6 +88,7 @@ class Variant:
     ``init``: the checkpoint training starts from (None: from scratch). ``wmse_weight``: the volumetric loss's
     wMSE weight lambda1 (None: the shipped recipe's); rung 1 fits the touched level only with it raised.
     ``kind_head``: the network also reads the object's kind, supervised, and conditions on it (``kind_head.py``).
+    ``kind_batch``: that many more training images a step for its kind loss (``TrainConfig.kind_batch``).
     """
 
     views: list[int] | None = None
@@ -96,6 +99,7 @@ class Variant:
     init: str | None = None
     wmse_weight: float | None = None
     kind_head: bool = False
+    kind_batch: int = 0
 
     @property
     def scored_here(self) -> bool:
@@ -109,7 +113,8 @@ class Variant:
         loss = ", photometric loss only" if self.mode == "photometric_only" else ""
         start = "from scratch" if self.init is None else f"from {self.init}"
         wmse = "" if self.wmse_weight is None else f", wMSE weight {self.wmse_weight:g}"
-        kind = ", kind head" if self.kind_head else ""
+        kind = (f", kind head (+{self.kind_batch} images a step)" if self.kind_batch else ", kind head") \
+            if self.kind_head else ""
         return f"{start}, {views}, {self.network_frame} frame{pixels}{kind}{loss}{wmse}, seed {self.seed}"
 
     def init_mismatch(self) -> str | None:
@@ -132,7 +137,8 @@ class Variant:
         model = train_config.get("model") or {}
         trained = {"views": train_config.get("views"), "network_frame": model.get("network_frame", "source"),
                    "pixel_features": bool(model.get("pixel_features", False)),
-                   "kind_head": bool(model.get("kind_head", False)), "seed": train_config.get("seed", 0),
+                   "kind_head": bool(model.get("kind_head", False)), "kind_batch": train_config.get("kind_batch", 0),
+                   "seed": train_config.get("seed", 0),
                    "mode": train_config.get("mode", "tactile"), "init": train_config.get("init")}
         differs = {k: (v, getattr(self, k)) for k, v in trained.items() if v != getattr(self, k)}
         asked = recipe_wmse_weight() if self.wmse_weight is None else self.wmse_weight
@@ -167,7 +173,8 @@ def recipe(dataset: Path, out_dir: Path, steps: int, variant: Variant | None = N
     cfg["voxel_samples"] = 4 * int(cfg["voxel_samples"])
     cfg["batch_size"] = 1  # rung 1's: one (object, view) sample a step, so a budget in steps is one in samples
     cfg.update(dataset=str(dataset), out_dir=str(out_dir), epochs=10_000, max_steps=steps, lr_schedule="steps",
-               views=variant.views, seed=variant.seed, max_minutes=None, checkpoint_every=1,
+               views=variant.views, seed=variant.seed, kind_batch=variant.kind_batch, max_minutes=None,
+               checkpoint_every=1,
                checkpoint_minutes=CHECKPOINT_MINUTES, keep_checkpoints=True,
                resume=True, device="cpu",
                num_threads=int(os.environ.get("TRAIN_THREADS", "2")), progress=ON_TERMINAL, log_every=20, name="model")
@@ -339,6 +346,9 @@ def main() -> None:
     ap.add_argument("--kind-head", action="store_true",
                     help="the network also reads the object's kind from the image, supervised by the dataset's "
                          "kind labels, and conditions its triplanes on it; use a fresh --out per choice")
+    ap.add_argument("--kind-batch", type=int, default=0, metavar="N",
+                    help="with --kind-head: N more training images a step for the kind loss (default 0); use a "
+                         "fresh --out per choice")
     ap.add_argument("--wmse-weight", type=float, default=None, metavar="LAMBDA1",
                     help="the wMSE weight lambda1 (default: the shipped recipe's); use a fresh --out per choice")
     ap.add_argument("--out", type=Path, default=REPO / "runs/learnability_scale")
@@ -357,9 +367,13 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     if args.wmse_weight is not None and not (np.isfinite(args.wmse_weight) and args.wmse_weight > 0):
         raise SystemExit(f"--wmse-weight must be a positive number, got {args.wmse_weight}")
+    if args.kind_batch and not args.kind_head:
+        raise SystemExit("--kind-batch needs --kind-head (a network that reads the kind)")
+    if args.kind_batch < 0:
+        raise SystemExit(f"--kind-batch must be >= 0, got {args.kind_batch}")
     variant = Variant(args.train_views, args.network_frame, args.pixel_features, args.seed, args.mode,
                       None if args.init is None else str(Path(args.init).resolve()), args.wmse_weight,
-                      args.kind_head)
+                      args.kind_head, args.kind_batch)
     try:
         mismatch = variant.init_mismatch()
     except ValidationError as exc:  # no checkpoint there, or a damaged one

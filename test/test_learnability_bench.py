@@ -127,6 +127,12 @@ def test_scale_recipe_is_rung_one_combined_with_the_views_asked(scale_bench, ben
     assert get_config(kinded.model).kind_head and not get_config(every.model).kind_head
     assert variant(seed=3, kind_head=True).trained_with(trained) == {"kind_head": (False, True)}
     assert "kind head" in variant(kind_head=True).describe() and "kind head" not in variant().describe()
+    batched = load_train_config(scale_bench.recipe(tmp_path / "ds", tmp_path / "out", 500,
+                                                   variant(kind_head=True, kind_batch=16)))
+    assert batched.kind_batch == 16 and kinded.kind_batch == 0 and every.kind_batch == 0
+    assert variant(seed=3, kind_head=True, kind_batch=16).trained_with(trained) == {
+        "kind_head": (False, True), "kind_batch": (0, 16)}
+    assert "+16 images a step" in variant(kind_head=True, kind_batch=16).describe()
     combined = bench.variants(bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100))["combined"]
     rung1 = load_train_config({**bench.base_config(tmp_path / "ds", tmp_path / "o", steps=500, every=100),
                                **combined})

@@ -20,7 +20,8 @@ from tactile_field_ros.model.losses import LossWeights, total_loss
 from tactile_field_ros.model.network import TactileLRM
 from tactile_field_ros.model.predict import predict_kind
 from tactile_field_ros.model.toy_data import MICRO_MODEL, toy_object_samples
-from tactile_field_ros.model.training import train
+from tactile_field_ros.model.training import MAX_KIND_BATCH, TrainConfig, train
+from tactile_field_ros.types import ValidationError
 
 KIND_MODEL = {**MICRO_MODEL, "kind_head": True}
 
@@ -122,3 +123,43 @@ def test_training_teaches_the_head_the_kinds_and_logs_its_loss(tmp_path):
     right = [max(predict_kind(model, data[i]["image"]).items(), key=lambda kv: kv[1])[0] == KINDS[int(data[i]["kind"])]
              for i in range(len(data))]
     assert np.mean(right) > 0.6, np.mean(right)
+
+
+def test_extra_kind_images_are_read_by_the_encoder_and_head_alone(tmp_path):
+    torch.manual_seed(2)
+    model = TactileLRM(KIND_MODEL).eval()
+    image, camera, extra = torch.rand(1, 3, 16, 16), torch.randn(1, 16), torch.rand(5, 3, 16, 16)
+    with torch.no_grad():
+        out = model(image, camera, kind_images=extra)
+        assert torch.allclose(out["extra_kind_logits"], model.kind_logits(model.encode_image(extra)))
+        assert torch.allclose(out["kind_logits"], model(image, camera)["kind_logits"])
+    with pytest.raises(ValueError, match="without a kind head"):
+        TactileLRM(MICRO_MODEL)(image, camera, kind_images=extra)
+    write_dataset(tmp_path, coloured_kind_samples(3), progress=False)
+    data = TactileFieldDataset(tmp_path, "train", side_views=1, voxel_samples=16)
+    for i in (0, 5, len(data) - 1):
+        image_i, kind_i = data.source_image(i)
+        assert torch.equal(image_i, data[i]["image"]) and kind_i == int(data[i]["kind"])
+
+
+@pytest.mark.parametrize("bad", [-1, True, 1.5, MAX_KIND_BATCH + 1])
+def test_kind_batch_is_refused_outside_its_range(tmp_path, bad):
+    with pytest.raises(ValidationError, match="kind_batch"):
+        TrainConfig(dataset=str(tmp_path), out_dir=str(tmp_path), kind_batch=bad)
+
+
+def test_more_kind_images_a_step_teach_the_kind_that_one_image_a_step_does_not(tmp_path):
+    write_dataset(tmp_path / "ds", coloured_kind_samples(9), progress=False)
+    data = TactileFieldDataset(tmp_path / "ds", "train", side_views=0, voxel_samples=8)
+    accuracy = {}
+    for extra in (0, 16):
+        torch.manual_seed(0)
+        out = tmp_path / f"extra_{extra}"
+        train({"dataset": str(tmp_path / "ds"), "out_dir": str(out), "model": KIND_MODEL, "epochs": 50,
+               "max_steps": 150, "batch_size": 1, "lr": 3e-4, "patch_size": 8, "voxel_samples": 256, "freeze": [],
+               "progress": False, "num_threads": 1, "kind_batch": extra})
+        model, meta = load_checkpoint(out / "model")
+        assert meta["extra"]["train_config"]["kind_batch"] == extra
+        read = [max(predict_kind(model, data[i]["image"]).items(), key=lambda kv: kv[1])[0] for i in range(len(data))]
+        accuracy[extra] = np.mean([r == KINDS[int(data[i]["kind"])] for i, r in enumerate(read)])
+    assert accuracy[16] > 0.8 and accuracy[16] > accuracy[0] + 0.2, accuracy

@@ -283,6 +283,15 @@ class TactileFieldDataset(Dataset):
             self._cache[entry["id"]] = arrays
         return self._cache[entry["id"]]
 
+    def source_image(self, index: int) -> tuple[torch.Tensor, int]:
+        """Item ``index``'s source image (3, H, W) float in [0, 1] and its object's kind class, nothing else.
+
+        What the kind loss reads of extra samples (``TrainConfig.kind_batch``): no voxels, views or poses.
+        """
+        obj_index, view_slot = divmod(index, len(self.views))
+        image = self.object_arrays(obj_index)["images"][self.views[view_slot]].astype(np.float32) / 255.0
+        return torch.from_numpy(image), kind_index(self.objects[obj_index].get("kind"))
+
     def __getitem__(self, index: int) -> dict[str, torch.Tensor]:
         obj_index, view_slot = divmod(index, len(self.views))
         src = self.views[view_slot]

@@ -169,13 +169,17 @@ class TactileLRM(nn.Module):
 
     def forward(self, image: torch.Tensor, camera: torch.Tensor, points: torch.Tensor | None = None,
                 ray_origins: torch.Tensor | None = None, ray_dirs: torch.Tensor | None = None,
-                bg_color: torch.Tensor | None = None, deterministic: bool = False) -> dict[str, torch.Tensor]:
+                bg_color: torch.Tensor | None = None, deterministic: bool = False,
+                kind_images: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
         """One call for training (so DDP sees a single forward): planes, field at points, rendered rays.
 
         ``points`` (N, M, 3) network-frame query points -> ``field`` (N, M) = S; ``ray_origins``/``ray_dirs``
         (N, R, 3) -> ``rgb`` (N, R, 3) and ``opacity`` (N, R); a model with a kind head also returns its
-        ``kind_logits`` (N, len(KINDS)).
+        ``kind_logits`` (N, len(KINDS)), and for ``kind_images`` (K, 3, H, W), more images read for the kind
+        loss only, their ``extra_kind_logits`` (K, len(KINDS)).
         """
+        if kind_images is not None and self.kind_head is None:
+            raise ValueError("kind_images given to a model without a kind head")
         if self.trunk_frozen():  # paper's fine-tuning: no graph (and no memory) for the frozen trunk
             with torch.no_grad():
                 image_tokens = self.encode_image(image)
@@ -190,6 +194,8 @@ class TactileLRM(nn.Module):
         out: dict[str, torch.Tensor] = {"planes": planes}
         if kind_logits is not None:
             out["kind_logits"] = kind_logits
+        if kind_images is not None:
+            out["extra_kind_logits"] = self.kind_logits(self.encode_image(kind_images))
         if points is not None:
             out["field"] = self.tactile_field(planes, points, pixels)
         if ray_origins is not None and ray_dirs is not None:

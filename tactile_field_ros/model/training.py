@@ -40,6 +40,7 @@ from tactile_field_ros.validation import check_field_types
 
 PAPER_FROZEN = ("encoder", "camera_embedder", "pos_embed", "transformer")  # upsampler + decoder train
 MODES = ("tactile", "photometric_only")
+MAX_KIND_BATCH = 4096  # more images a step than any dataset here has views: a typo, refused before it allocates
 
 
 @dataclass
@@ -83,6 +84,10 @@ class TrainConfig:
     checkpoint_minutes: float | None = None  # also checkpoint after every this many minutes of training
     keep_checkpoints: bool = False  # also keep every checkpoint as checkpoints/step_<step> (learning curves)
     views: list[int] | None = None  # source views of every training object (None: all; [0]: one view)
+    # A model with a kind head also reads the kind of this many more random training images a step: from one
+    # image a step its cross-entropy is too noisy to learn the kind, or to keep one it was pretrained on
+    # (weights/EVALUATION.md, "A kind head in the network"). The images go through the encoder only.
+    kind_batch: int = 0
     resume: bool | str = False  # True: out_dir/checkpoints/last; or an explicit checkpoint
     log_every: int = 1
     name: str = "model"
@@ -97,6 +102,10 @@ class TrainConfig:
             v = getattr(self, key)
             if not isinstance(v, int) or v < 1:
                 raise ValidationError(f"train config {key}: must be a positive integer, got {v!r}")
+        if not isinstance(self.kind_batch, int) or isinstance(self.kind_batch, bool) or not 0 <= self.kind_batch \
+                <= MAX_KIND_BATCH:
+            raise ValidationError(f"train config kind_batch: must be an integer in [0, {MAX_KIND_BATCH}], got "
+                                  f"{self.kind_batch!r}")
         if self.lr_schedule not in ("steps", "time"):
             raise ValidationError(f"train config lr_schedule: expected 'steps' or 'time', got {self.lr_schedule!r}")
         if self.lr_schedule == "time" and not (self.max_minutes and self.max_minutes > 0):
@@ -273,6 +282,16 @@ def patch_rays(batch: dict[str, torch.Tensor], cfg: TrainConfig, gen: torch.Gene
     return (torch.stack(origins).to(device), torch.stack(dirs).to(device), torch.stack(targets).to(device))
 
 
+def draw_kind_images(data: TactileFieldDataset, n: int, gen: torch.Generator, device: torch.device
+               ) -> tuple[torch.Tensor | None, torch.Tensor | None]:
+    """``n`` random training images and their kind labels for the kind loss, or (None, None) for n = 0."""
+    if n == 0:
+        return None, None
+    picks = torch.randint(0, len(data), (n,), generator=gen).tolist()
+    images, labels = zip(*(data.source_image(i) for i in picks), strict=True)
+    return torch.stack(images).to(device), torch.tensor(labels, device=device)
+
+
 def _init_model(cfg: TrainConfig) -> TactileLRM:
     if cfg.init is None:
         return TactileLRM(get_config(cfg.model))
@@ -405,10 +424,13 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
                 group["lr"] = lr * group.get("lr_factor", 1.0)
             origins, dirs, target_rgb = patch_rays(batch, cfg, gen, device)
             use_field = cfg.mode == "tactile"
+            kind_images, kind_labels = draw_kind_images(data, cfg.kind_batch if model.kind_head is not None else 0,
+                                                  gen, device)
             with torch.autocast(device_type=device.type, dtype=torch.bfloat16, enabled=cfg.amp):
                 out = net(batch["image"].to(device), batch["camera"].to(device),
                           points=batch["points"].to(device) if use_field else None,
-                          ray_origins=origins, ray_dirs=dirs, bg_color=bg.expand(origins.shape[0], 3))
+                          ray_origins=origins, ray_dirs=dirs, bg_color=bg.expand(origins.shape[0], 3),
+                          kind_images=kind_images)
             terms: dict[str, torch.Tensor] = {}
             lp = photometric_loss(out["rgb"].float(), target_rgb, perceptual=None, lpips_weight=weights.lpips_weight)
             if perceptual is not None:
@@ -425,7 +447,10 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
                 lv = vol["volumetric"]
             lk = None
             if "kind_logits" in out:  # the model reads the object's kind: supervise it with the dataset's label
-                lk = kind_loss(out["kind_logits"], batch["kind"].to(device))
+                logits, labels = out["kind_logits"], batch["kind"].to(device)
+                if kind_labels is not None:
+                    logits, labels = torch.cat([logits, out["extra_kind_logits"]]), torch.cat([labels, kind_labels])
+                lk = kind_loss(logits, labels)
                 terms["kind"] = lk
             if use_field:
                 loss = total_loss(lp, lv, weights, lk)
