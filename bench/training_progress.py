@@ -9,14 +9,14 @@ first ``--train-objects`` training objects and every validation object, appends 
 ``progress.jsonl`` (one per checkpoint step: a step already scored is printed, not scored again) and
 redraws ``progress.png`` (IoU and part-level Spearman against the step, with the goals). With ``--kept`` it
 also scores every kept epoch checkpoint (``checkpoints/step_*``) not yet on record, so the step where
-validation peaked can be found after the run. ``--reference CHECKPOINT`` scores a fixed model (the shipped
-one, say) once on validation, kept in ``progress_references.json``, and draws it as a level line: the curve
-is read against what the run must beat. Test is never scored here.
+validation peaked can be found after the run (``--steps`` picks some of them). ``--reference CHECKPOINT``
+scores a fixed model (the shipped one, say) once on validation, kept in ``progress_references.json``, and
+draws it as a level line: the curve is read against what the run must beat. Test is never scored here.
 
 Run it beside the training at equal niceness and one thread; it takes about a minute on the tiny model.
 
 Usage: nice -n 10 python bench/training_progress.py runs/rung2_fit_7k_30obj_objframe_36k [--size 30]
-       [--train-objects 6] [--score-views 0 7] [--kept]
+       [--train-objects 6] [--score-views 0 7] [--kept [--steps 5760 11520]]
        [--reference tactile_field_ros/model/weights/tiny_tactile]
 """
 
@@ -130,6 +130,9 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1, help="torch threads (leave the training its cores)")
     ap.add_argument("--kept", action="store_true",
                     help="also score every kept epoch checkpoint (checkpoints/step_*) not yet on record")
+    ap.add_argument("--steps", type=int, nargs="+", default=None, metavar="STEP",
+                    help="with --kept: score only the kept checkpoints written at these steps (a run that also "
+                         "checkpoints every few minutes keeps dozens)")
     ap.add_argument("--reference", type=Path, nargs="*", default=[], metavar="CHECKPOINT",
                     help="fixed checkpoints (e.g. the shipped tiny_tactile) scored once on validation and drawn")
     args = ap.parse_args()
@@ -148,8 +151,16 @@ def main() -> None:
     log = model_dir / "progress.jsonl"
     records = read_progress(log)
     stems = [model_dir / "checkpoints" / "last"]
+    if args.steps is not None and not args.kept:
+        raise SystemExit("--steps picks among the kept checkpoints: give --kept too")
     if args.kept:  # the kept epochs' weights, oldest first (their names sort by step)
-        stems = sorted(p.with_suffix("") for p in (model_dir / "checkpoints").glob("step_*.json")) + stems
+        kept = sorted(p.with_suffix("") for p in (model_dir / "checkpoints").glob("step_*.json"))
+        if args.steps is not None:
+            kept = [p for p in kept if checkpoint_step(p) in set(args.steps)]
+            missing = sorted(set(args.steps) - {checkpoint_step(p) for p in kept})
+            if missing:
+                raise SystemExit(f"{model_dir}: no kept checkpoint at steps {missing}")
+        stems = kept + stems
     on_record = {r["step"] for r in records}
     for stem in stems:
         step = checkpoint_step(stem)

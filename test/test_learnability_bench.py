@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -246,9 +247,18 @@ def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line
     save_checkpoint(last.with_name("step_0000060"), model, train_state={"step": 60})  # a kept epoch
     progress.main()  # without --kept only last is looked at
     assert [r["step"] for r in progress.read_progress(log)] == [40, 80]
+    save_checkpoint(last.with_name("step_0000070"), model, train_state={"step": 70})  # a kept 10-minute one
+    monkeypatch.setattr(sys, "argv", [*argv, "--kept", "--steps", "60"])
+    progress.main()  # only the kept step asked
+    assert sorted(r["step"] for r in progress.read_progress(log)) == [40, 60, 80]
+    for bad, said in ((["--kept", "--steps", "65"], "no kept checkpoint at steps [65]"),
+                      (["--steps", "60"], "give --kept too")):
+        monkeypatch.setattr(sys, "argv", [*argv, *bad])
+        with pytest.raises(SystemExit, match=re.escape(said)):
+            progress.main()
     monkeypatch.setattr(sys, "argv", [*argv, "--kept"])
     progress.main()
-    assert sorted(r["step"] for r in progress.read_progress(log)) == [40, 60, 80]
+    assert sorted(r["step"] for r in progress.read_progress(log)) == [40, 60, 70, 80]
     reference = tmp_path / "shipped"
     torch.manual_seed(1)
     save_checkpoint(reference, TactileLRM(MICRO_MODEL), train_state={"step": 7})
