@@ -15,6 +15,10 @@ Nothing here is shipped; the encoder is a copy. Training is on CPU unless ``--de
 ``--kinds-out`` writes each held-out object's kind as read from its source views 0 and 7, for
 ``bench/part_level_ceiling.py --read-kinds``: a reader of the pixels alone, kind included.
 
+``--steps N`` stops after N optimizer steps and ``--eval-every K`` prints the held-out accuracy every K steps as
+well as every epoch: with ``--batch 1``, the training recipe's batch, this measures whether one image a step
+teaches (or, from a checkpoint with a kind head, whose head is then the start, keeps) the kind.
+
 ``--save-network STEM`` writes a whole network of the checkpoint's architecture (which must have a kind head,
 ``kind_head: true``) whose encoder and kind classifier are the ones trained here and whose other parts are
 freshly initialized (``--from-scratch``) or the checkpoint's: a start for ``learnability_scale.py --init``, so
@@ -121,6 +125,9 @@ def main() -> None:
     ap.add_argument("--kinds-out", type=Path, default=None,
                     help="write the held-out objects' kinds as read after the last epoch (JSON, for "
                          "part_level_ceiling.py --read-kinds)")
+    ap.add_argument("--steps", type=int, default=None, help="stop after this many optimizer steps")
+    ap.add_argument("--eval-every", type=int, default=None, metavar="K",
+                    help="also print the held-out accuracy every K steps")
     ap.add_argument("--save-network", type=Path, default=None, metavar="STEM",
                     help="write the network (architecture of CHECKPOINT, which needs kind_head) with this encoder "
                          "and kind classifier, for learnability_scale.py --init")
@@ -130,6 +137,9 @@ def main() -> None:
     if args.epochs < 1 or args.batch < 1 or not args.lr > 0:
         raise SystemExit(f"kind_from_image: --epochs and --batch must be >= 1 and --lr > 0, got {args.epochs}, "
                          f"{args.batch}, {args.lr}")
+    if (args.steps is not None and args.steps < 1) or (args.eval_every is not None and args.eval_every < 1):
+        raise SystemExit(f"kind_from_image: --steps and --eval-every must be >= 1, got {args.steps}, "
+                         f"{args.eval_every}")
     torch.manual_seed(args.seed)
     device = resolve_device(args.device)
     network, _ = load_checkpoint(checkpoint_stem(args.checkpoint))
@@ -140,6 +150,9 @@ def main() -> None:
         network = TactileLRM(network.config)
     encoder = network.encoder
     model = KindClassifier(encoder, network.config.encoder_dim).to(device)
+    if network.kind_head is not None and not args.from_scratch:  # the checkpoint's own head is the start
+        model.head.load_state_dict(network.kind_head.classifier.state_dict())
+        print(f"the head starts from {args.checkpoint}'s kind head")
     data, ids = load_views(args.datasets)
     if "train" not in data:
         raise SystemExit("kind_from_image: no training objects in the datasets given")
@@ -153,6 +166,17 @@ def main() -> None:
           + ", ".join(f"{s} {len(np.unique(data[s][2]))} objects" for s in HELD_OUT if s in data))
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=0.05)
     rng = np.random.default_rng(args.seed)
+
+    def report(head: str, losses: list[float], seconds: float) -> None:
+        line = f"{head}: loss {np.mean(losses):.3f} ({seconds:.0f} s)"
+        for split in ("train",) + HELD_OUT:
+            if split in data:
+                views, objects = accuracy(model, *data[split], device, 64)
+                line += f" | {split} views {views:.2f} objects {objects:.2f}"
+        print(line, flush=True)
+        model.train()
+
+    step, done = 0, False
     for epoch in range(1, args.epochs + 1):
         model.train()
         order = rng.permutation(len(images))
@@ -165,12 +189,15 @@ def main() -> None:
             loss.backward()
             opt.step()
             losses.append(loss.detach().item())
-        line = f"epoch {epoch}: loss {np.mean(losses):.3f} ({time.monotonic() - t0:.0f} s)"
-        for split in ("train",) + HELD_OUT:
-            if split in data:
-                views, objects = accuracy(model, *data[split], device, args.batch)
-                line += f" | {split} views {views:.2f} objects {objects:.2f}"
-        print(line, flush=True)
+            step += 1
+            done = args.steps is not None and step >= args.steps
+            if args.eval_every and step % args.eval_every == 0 and not done:
+                report(f"step {step}", losses[-args.eval_every:], time.monotonic() - t0)
+            if done:
+                break
+        report(f"epoch {epoch}" + (f" (stopped at step {step})" if done else ""), losses, time.monotonic() - t0)
+        if done:
+            break
     if args.kinds_out is not None:
         kinds_read = read_kinds(model, data, ids, args.kind_views, device)
         args.kinds_out.write_text(json.dumps({"checkpoint": str(args.checkpoint), "from_scratch": args.from_scratch,

@@ -58,3 +58,17 @@ def test_save_network_needs_a_kind_head(tmp_path):
     done = _run(str(tmp_path / "plain"), str(tmp_path / "ds"), "--epochs", "1", "--save-network", str(tmp_path / "x"))
     assert done.returncode != 0 and "has no kind head" in done.stderr
     assert not (tmp_path / "x.safetensors").exists()
+
+
+def test_steps_and_eval_every_cut_a_run_short_and_a_kind_head_is_the_start(tmp_path):
+    samples = toy_object_samples(4, views=3, image_size=16, grid=(8, 8, 8), test_fraction=0.25)
+    samples = [dataclasses.replace(s, kind=KINDS[i % len(KINDS)]) for i, s in enumerate(samples)]
+    write_dataset(tmp_path / "ds", samples, progress=False)
+    save_checkpoint(tmp_path / "kinded", TactileLRM({**MICRO_MODEL, "kind_head": True}), train_state={"step": 2})
+    done = _run(str(tmp_path / "kinded"), str(tmp_path / "ds"), "--batch", "1", "--steps", "5", "--eval-every", "2")
+    assert done.returncode == 0, done.stderr[-2000:]
+    lines = [line.split(":")[0] for line in done.stdout.splitlines() if ": loss" in line]
+    assert lines == ["step 2", "step 4", "epoch 1 (stopped at step 5)"]
+    assert "the head starts from" in done.stdout
+    bad = _run(str(tmp_path / "kinded"), str(tmp_path / "ds"), "--steps", "0")
+    assert bad.returncode != 0 and "--steps and --eval-every must be >= 1" in bad.stderr
