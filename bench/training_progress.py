@@ -187,7 +187,7 @@ def main() -> None:
     for r in records:
         print(f"{r['step']:7d} " + " ".join(f"{r[s].get(m, float('nan')):17.3f}" for s in SPLITS for m in columns))
     for stem, r in references.items():
-        cells = [""] * len(columns) + [f"{r.get(m, float('nan')):.3f}" for m in columns]  # under validation
+        cells = [""] * len(columns) + [f"{r[m]:.3f}" if m in r else "" for m in columns]  # under validation
         print(f"{'ref':>7s} " + " ".join(f"{c:>17s}" for c in cells) + f"   {Path(stem).name}")
     plot(scale, records, model_dir / "progress.png", references)
     print(f"wrote {log} and {model_dir / 'progress.png'}")
