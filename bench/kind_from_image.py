@@ -54,12 +54,12 @@ from tactile_field_ros.model.network import TactileLRM  # noqa: E402
 
 
 class KindClassifier(nn.Module):
-    """The network's image encoder with a linear head on its CLS token."""
+    """The network's image encoder with a linear head on its CLS token (the network's kind head where it has one)."""
 
-    def __init__(self, encoder: nn.Module, dim: int) -> None:
+    def __init__(self, encoder: nn.Module, head: nn.Linear) -> None:
         super().__init__()
         self.encoder = encoder
-        self.head = nn.Linear(dim, len(KINDS))
+        self.head = head
 
     def forward(self, images: torch.Tensor) -> torch.Tensor:  # noqa: D102
         return self.head(self.encoder(images)[:, 0])
@@ -148,11 +148,13 @@ def main() -> None:
                          "carry the classifier")
     if args.from_scratch:  # a fresh network: its encoder is trained here, its other parts start from their init
         network = TactileLRM(network.config)
-    encoder = network.encoder
-    model = KindClassifier(encoder, network.config.encoder_dim).to(device)
-    if network.kind_head is not None and not args.from_scratch:  # the checkpoint's own head is the start
-        model.head.load_state_dict(network.kind_head.classifier.state_dict())
-        print(f"the head starts from {args.checkpoint}'s kind head")
+    if network.kind_head is None:
+        head = nn.Linear(network.config.encoder_dim, len(KINDS))
+    else:  # trained in place, so --save-network writes it as it is
+        head = network.kind_head.classifier
+        if not args.from_scratch:
+            print(f"the head starts from {args.checkpoint}'s kind head")
+    model = KindClassifier(network.encoder, head).to(device)
     data, ids = load_views(args.datasets)
     if "train" not in data:
         raise SystemExit("kind_from_image: no training objects in the datasets given")
@@ -204,9 +206,7 @@ def main() -> None:
                                               "epochs": args.epochs, "views": args.kind_views,
                                               "kinds": kinds_read}, indent=2))
         print(f"wrote {args.kinds_out}")
-    if args.save_network is not None:
-        with torch.no_grad():  # the classifier trained here becomes the network's kind head
-            network.kind_head.classifier.load_state_dict(model.head.state_dict())
+    if args.save_network is not None:  # its encoder and kind head are the classifier's modules, trained above
         path = save_checkpoint(args.save_network, network.cpu(), train_state={
             "step": 0, "kind_pretraining": {"checkpoint": str(args.checkpoint), "from_scratch": args.from_scratch,
                                             "epochs": args.epochs, "batch": args.batch, "lr": args.lr}})

@@ -222,7 +222,8 @@ def score_split(stem: Path, dataset: Path, split: str, views: list[int], limit: 
         rows += list(zip(views, per_view))
         levels += parts
         by_kind.setdefault(entry["kind"], []).extend(parts)
-        kinds_right += sum(read_kind(model, arrays["images"][v]) == entry["kind"] for v in views)
+        if model.kind_head is not None:
+            kinds_right += sum(read_kind(model, arrays["images"][v]) == entry["kind"] for v in views)
     metrics = ("iou", "chamfer", "f1")
     mean = {k: float(np.mean([r[k] for _, r in rows])) for k in metrics}
     by_view = {str(v): {k: float(np.mean([r[k] for w, r in rows if w == v])) for k in metrics} for v in views}

@@ -156,8 +156,10 @@ def main() -> None:
     if args.kept:  # the kept epochs' weights, oldest first (their names sort by step)
         kept = sorted(p.with_suffix("") for p in (model_dir / "checkpoints").glob("step_*.json"))
         if args.steps is not None:
-            kept = [p for p in kept if checkpoint_step(p) in set(args.steps)]
-            missing = sorted(set(args.steps) - {checkpoint_step(p) for p in kept})
+            asked = set(args.steps)
+            steps = {p: checkpoint_step(p) for p in kept}
+            kept = [p for p in kept if steps[p] in asked]
+            missing = sorted(asked - set(steps.values()))
             if missing:
                 raise SystemExit(f"{model_dir}: no kept checkpoint at steps {missing}")
         stems = kept + stems

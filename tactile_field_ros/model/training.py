@@ -283,7 +283,7 @@ def patch_rays(batch: dict[str, torch.Tensor], cfg: TrainConfig, gen: torch.Gene
 
 
 def draw_kind_images(data: TactileFieldDataset, n: int, gen: torch.Generator, device: torch.device
-               ) -> tuple[torch.Tensor | None, torch.Tensor | None]:
+                     ) -> tuple[torch.Tensor | None, torch.Tensor | None]:
     """``n`` random training images and their kind labels for the kind loss, or (None, None) for n = 0."""
     if n == 0:
         return None, None
