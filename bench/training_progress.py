@@ -23,7 +23,6 @@ Usage: nice -n 10 python bench/training_progress.py runs/rung2_fit_7k_30obj_objf
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import os
 import sys
@@ -32,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 import torch
+from bench_siblings import load_sibling
 
 from tactile_field_ros.model.checkpoint import read_checkpoint_meta
 from tactile_field_ros.types import ValidationError
@@ -39,16 +39,6 @@ from tactile_field_ros.types import ValidationError
 SPLITS = ("train", "validation")
 METRICS = ("iou", "chamfer", "f1", "spearman")
 OPTIONAL_METRICS = ("kind_accuracy",)  # a model with a kind head: the share of views whose kind it reads right
-
-
-def _scale_bench() -> Any:
-    """``learnability_scale.py`` beside this file: its scoring and goals are the ones a finished run gets."""
-    spec = importlib.util.spec_from_file_location("learnability_scale", Path(__file__).with_name(
-        "learnability_scale.py"))
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
 
 
 def read_progress(path: Path) -> list[dict[str, Any]]:
@@ -139,7 +129,7 @@ def main() -> None:
     if args.train_objects < 1 or args.threads < 1 or min(args.score_views) < 0:
         raise SystemExit("--train-objects and --threads must be positive and --score-views indices >= 0")
     torch.set_num_threads(args.threads)
-    scale = _scale_bench()
+    scale = load_sibling("learnability_scale")
     model_dir = args.run / f"model_{args.size}"
     if not (model_dir / "checkpoints" / "last.json").is_file():
         raise SystemExit(f"{model_dir}: no checkpoints/last.json yet (is this a learnability_scale.py --out, "

@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -32,6 +33,17 @@ def external_dir() -> Path:
 def repo_root() -> Path:
     """The repository root (the ament_python package)."""
     return REPO_ROOT
+
+
+@pytest.fixture(scope="session")
+def load_bench():
+    """``load_bench(name)``: ``bench/<name>.py`` as a module, through the loader the benches use themselves."""
+    bench_dir = str(REPO_ROOT / "bench")
+    if bench_dir not in sys.path:
+        sys.path.append(bench_dir)  # appended, so a bench's name never shadows an installed module
+    from bench_siblings import load_sibling
+
+    return load_sibling
 
 
 @pytest.fixture(scope="session")

@@ -4,11 +4,9 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import re
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,25 +16,15 @@ from tactile_field_ros.model.config import get_config
 from tactile_field_ros.model.losses import DEFAULT_TAUS
 from tactile_field_ros.model.training import load_train_config
 
-BENCHES = Path(__file__).resolve().parents[1] / "bench"
 
-
-def _load(name: str):
-    spec = importlib.util.spec_from_file_location(f"{name}_bench", BENCHES / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
+@pytest.fixture(scope="module")
+def bench(load_bench):
+    return load_bench("learnability")
 
 
 @pytest.fixture(scope="module")
-def bench():
-    return _load("learnability")
-
-
-@pytest.fixture(scope="module")
-def scale_bench():
-    return _load("learnability_scale")
+def scale_bench(load_bench):
+    return load_bench("learnability_scale")
 
 
 def test_every_variant_is_a_valid_config_with_its_one_change(bench, tmp_path):
@@ -208,7 +196,8 @@ def test_scale_scores_keep_each_views_own_means(scale_bench, tmp_path):
     assert scale_bench.score_split(stem, tmp_path / "ds", "train", [0, 2], None)["kind_accuracy"] == 0.0
 
 
-def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line(tmp_path, monkeypatch, capsys):
+def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line(tmp_path, monkeypatch, capsys,
+                                                                                  load_bench):
     import dataclasses
 
     import torch
@@ -218,7 +207,7 @@ def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line
     from tactile_field_ros.model.network import TactileLRM
     from tactile_field_ros.model.toy_data import MICRO_MODEL, toy_object_samples
 
-    progress = _load("training_progress")
+    progress = load_bench("training_progress")
     run = tmp_path / "run"
     samples = [dataclasses.replace(s, split="validation") if s.split == "test" else s
                for s in toy_object_samples(4, views=3, image_size=16, grid=(10, 10, 10))]
@@ -233,7 +222,7 @@ def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line
     log = run / "model_3" / "progress.jsonl"
     (first,) = progress.read_progress(log)
     assert first["step"] == 40 and first["train"]["objects"] == 2 and first["validation"]["objects"] == 1
-    scale = _load("learnability_scale")
+    scale = load_bench("learnability_scale")
     alone = scale.score_split(last, run / "dataset_3", "validation", [0, 2], None)
     assert first["validation"]["iou"] == pytest.approx(alone["iou"], abs=1e-4)  # a finished run's scoring
     progress.main()  # the same step again: printed from the record, not scored or appended twice
@@ -277,8 +266,8 @@ def test_progress_scores_each_checkpoint_step_once_and_reads_past_a_cut_off_line
         progress.main()
 
 
-def test_neighbour_table_reads_the_nearest_parts_of_the_kind_asked():
-    ceiling = _load("part_level_ceiling")
+def test_neighbour_table_reads_the_nearest_parts_of_the_kind_asked(load_bench):
+    ceiling = load_bench("part_level_ceiling")
     feats = np.array([[0.0, 0.0], [0.1, 0.0], [5.0, 5.0], [5.1, 5.0]])
     table = ceiling.NeighbourTable(feats, np.array([0.1, 0.3, 0.8, 0.9]), ["plant", "plant", "heavy", "light"], 2)
     assert table.level(np.array([0.05, 0.0]), None) == pytest.approx(0.2)  # the two nearest, any kind
