@@ -72,7 +72,12 @@ def prediction_stage(recordings: list[Path], field_files: list[Path], out: Path,
         values = predict_field(model, image, camera, gt.shape)
         pred = VoxelGrid.unit_cube(values, gt.frame_id, gt.stamp)
         save_field(out / f"{rec.stem}.npz", pred, {"method": "ours", "kind": meta.get("kind"), "source": str(rec)})
-        plot_field(pred, out / f"{rec.stem}.png", title=f"predicted S(x): {rec.stem}")
+        # Scatter the smallest scored superlevel set, not every voxel above the network's near-zero floor,
+        # and the truth beside it on the same threshold, so the figure shows what the metrics score.
+        shown = min(s.taus)
+        plot_field(pred, out / f"{rec.stem}.png", title=f"predicted S(x) > {shown}: {rec.stem}", min_value=shown)
+        plot_field(gt, out / f"{rec.stem}_truth.png", title=f"ground truth S(x) > {shown}: {rec.stem}",
+                   min_value=shown)
         per_tau = metrics_over_taus(pred.values, gt.values, s.taus)
         results[rec.stem] = {"per_tau": per_tau, "mean": mean_over_taus(per_tau), "kind": meta.get("kind")}
         m = results[rec.stem]["mean"]
