@@ -148,6 +148,14 @@ def test_kind_batch_is_refused_outside_its_range(tmp_path, bad):
         TrainConfig(dataset=str(tmp_path), out_dir=str(tmp_path), kind_batch=bad)
 
 
+def test_kind_batch_without_a_kind_head_is_refused_before_a_run_folder_is_written(tmp_path):
+    write_dataset(tmp_path / "ds", coloured_kind_samples(3), progress=False)
+    with pytest.raises(ValidationError, match="kind_batch: 4 images a step .* no kind head"):
+        train({"dataset": str(tmp_path / "ds"), "out_dir": str(tmp_path / "run"), "model": MICRO_MODEL,
+               "max_steps": 1, "progress": False, "num_threads": 1, "kind_batch": 4})
+    assert not (tmp_path / "run").exists()
+
+
 def test_more_kind_images_a_step_teach_the_kind_that_one_image_a_step_does_not(tmp_path):
     write_dataset(tmp_path / "ds", coloured_kind_samples(9), progress=False)
     data = TactileFieldDataset(tmp_path / "ds", "train", side_views=0, voxel_samples=8)

@@ -344,6 +344,9 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
     ckpt_dir = out_dir / "checkpoints"
     is_main = rank == 0
     model = _init_model(cfg)  # before anything is written: a bad init leaves no run folder behind
+    if cfg.kind_batch and model.kind_head is None:  # known only now: an init checkpoint may carry the head
+        raise ValidationError(f"train config kind_batch: {cfg.kind_batch} images a step for a kind loss, but the model "
+                              "has no kind head (model option kind_head: true)")
     if is_main:
         ckpt_dir.mkdir(parents=True, exist_ok=True)
         (out_dir / "train_config.json").write_text(json.dumps(asdict(cfg), indent=2, default=str))
@@ -424,8 +427,7 @@ def _train(cfg: TrainConfig, rank: int, world: int, device: torch.device, distri
                 group["lr"] = lr * group.get("lr_factor", 1.0)
             origins, dirs, target_rgb = patch_rays(batch, cfg, gen, device)
             use_field = cfg.mode == "tactile"
-            kind_images, kind_labels = draw_kind_images(data, cfg.kind_batch if model.kind_head is not None else 0,
-                                                  gen, device)
+            kind_images, kind_labels = draw_kind_images(data, cfg.kind_batch, gen, device)
             with torch.autocast(device_type=device.type, dtype=torch.bfloat16, enabled=cfg.amp):
                 out = net(batch["image"].to(device), batch["camera"].to(device),
                           points=batch["points"].to(device) if use_field else None,
